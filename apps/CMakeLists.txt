@@ -1,0 +1,5 @@
+add_executable(vkinsitu main.cpp info_command.cpp render_command.cpp)
+target_link_libraries(vkinsitu PRIVATE vkinsitu_render nlohmann_json::nlohmann_json CLI11::CLI11)
+if(VKINSITU_CUDA)
+  target_link_libraries(vkinsitu PRIVATE vkinsitu_cuda)
+endif()

@@ -1,0 +1,13 @@
+# Particle readers and generators, and the image and array writers.
+add_library(vkinsitu_io STATIC
+  atomic_file.cpp
+  csv_reader.cpp
+  generators.cpp
+  lammps_reader.cpp
+  npy.cpp
+  particle_rows.cpp
+  particle_source.cpp
+  png_writer.cpp
+  text_fields.cpp
+)
+target_link_libraries(vkinsitu_io PUBLIC vkinsitu_util PRIVATE PNG::PNG)

@@ -1,0 +1,5 @@
+add_library(vkinsitu_render STATIC
+  camera.cpp
+  style.cpp
+  compute_rasterizer.cpp)
+target_link_libraries(vkinsitu_render PUBLIC vkinsitu_vk vkinsitu_io vkinsitu_shaders vkinsitu_util)

@@ -1,0 +1,216 @@
+#include "render/compute_rasterizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include "render/key.hpp"
+#include "shaders/common/raster_params.glsl"
+#include "shaders/spirv.hpp"
+#include "util/error.hpp"
+#include "vk/timestamps.hpp"
+
+namespace vki {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+struct DecodePush {
+  uint64_t keys, rgba, depth;
+  uint32_t pixels, background_rgba;
+};
+
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kDecodeGroup = 256;
+
+template <class T>
+std::span<const std::byte> bytes_of(const std::vector<T>& v) {
+  return std::as_bytes(std::span<const T>(v));
+}
+
+// Grows `buffer` to hold at least `bytes`; contents are not kept.
+void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
+  if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
+}
+
+}  // namespace
+
+ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
+    : context_(context),
+      options_(options),
+      small_pass_(context, shaders::rasterize_small(), sizeof(uint64_t)),
+      large_pass_(context, shaders::rasterize_large(), sizeof(uint64_t)),
+      decode_pass_(context, shaders::decode(), sizeof(DecodePush)),
+      counters_(context, sizeof(glsl::RasterCounters), vk::MemoryIntent::Readback),
+      params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {}
+
+uint64_t ComputeRasterizer::max_pixels() const {
+  return std::min<uint64_t>(context_.info().max_memory_allocation_size / sizeof(uint64_t),
+                            UINT32_MAX);
+}
+
+void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request) {
+  uint64_t n = particles.size();
+  uint64_t limit = context_.info().max_memory_allocation_size / (4 * sizeof(float));
+  VKI_REQUIRE(n < UINT32_MAX && n <= limit, UsageError,
+              particles.source << ": " << n << " particles need " << n * 16
+                               << " bytes in one buffer; " << context_.info().name
+                               << " allows at most " << std::min<uint64_t>(limit, UINT32_MAX - 1)
+                               << " particles (" << context_.info().max_memory_allocation_size
+                               << " bytes)");
+  // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
+  // distance from the eye, not of the distance from the origin.
+  std::vector<float> spheres(4 * n);
+  const glm::dvec3 eye = request.camera.eye;
+  for (uint64_t i = 0; i < n; ++i) {
+    const Sphere& s = particles.spheres[i];
+    spheres[4 * i + 0] = static_cast<float>(s.x - eye.x);
+    spheres[4 * i + 1] = static_cast<float>(s.y - eye.y);
+    spheres[4 * i + 2] = static_cast<float>(s.z - eye.z);
+    spheres[4 * i + 3] = static_cast<float>(s.radius);
+  }
+  reserve(context_, spheres_, std::max<uint64_t>(n, 1) * 16, vk::MemoryIntent::DeviceLocal);
+  reserve(context_, large_list_, (n + 1) * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+  spheres_.upload(bytes_of(spheres));
+  if (particles.has_scalar() && request.style.color_by == ColorBy::Scalar) {
+    std::vector<float> scalars(particles.scalar.begin(), particles.scalar.end());
+    reserve(context_, scalars_, std::max<uint64_t>(n, 1) * sizeof(float),
+            vk::MemoryIntent::DeviceLocal);
+    scalars_.upload(bytes_of(scalars));
+  }
+  particle_count_ = n;
+}
+
+void ComputeRasterizer::ensure_frame_buffers(uint64_t pixels, const FrameRequest& request) {
+  reserve(context_, keys_, pixels * sizeof(uint64_t), vk::MemoryIntent::DeviceLocal);
+  if (request.want_rgba)
+    reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+  if (request.want_depth)
+    reserve(context_, depth_, pixels * sizeof(float), vk::MemoryIntent::DeviceLocal);
+}
+
+void ComputeRasterizer::record_raster(VkCommandBuffer cb) {
+  vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
+  vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
+  vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
+  vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  uint64_t params = params_.address();
+  vk::Grid grid = vk::grid_for((particle_count_ + kSmallGroup - 1) / kSmallGroup,
+                               context_.info().max_compute_work_group_count[0]);
+  small_pass_.dispatch(cb, &params, grid.x, grid.y);
+  vk::compute_to_compute_barrier(cb);
+  large_pass_.dispatch(cb, &params, particle_count_ ? options_.large_groups : 0);
+  vk::compute_to_compute_barrier(cb);
+}
+
+Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& request) {
+  Clock::time_point start = Clock::now();
+  const uint64_t pixels = uint64_t{request.width} * request.height;
+  VKI_REQUIRE(request.width >= 1 && request.height >= 1, UsageError,
+              "--size: width and height must be at least 1");
+  VKI_REQUIRE(pixels <= max_pixels(), UsageError,
+              "--size " << request.width << "x" << request.height << ": the key image needs "
+                        << pixels * 8 << " bytes; " << context_.info().name
+                        << " allows at most " << max_pixels() << " pixels per image ("
+                        << context_.info().max_memory_allocation_size << " bytes per buffer)");
+  const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
+
+  Frame frame;
+  frame.width = request.width;
+  frame.height = request.height;
+  Clock::time_point upload_start = Clock::now();
+  upload(particles, request);
+  ensure_frame_buffers(pixels, request);
+  frame.timings.upload_ms = ms_since(upload_start);
+
+  auto [scalar_lo, scalar_hi] = scalar_range(request.style, particles);
+  glsl::RasterParams p{};
+  p.spheres = spheres_.address();
+  p.scalars = request.style.color_by == ColorBy::Scalar ? scalars_.address() : 0;
+  p.keys = keys_.address();
+  p.large_list = large_list_.address();
+  p.counters = counters_.address();
+  p.origin = glm::vec3(0.0f);
+  p.tan_x = static_cast<float>(basis.tan_x);
+  p.tan_y = static_cast<float>(basis.tan_y);
+  p.right = glm::vec3(basis.right);
+  p.up = glm::vec3(basis.up);
+  p.forward = glm::vec3(basis.forward);
+  p.width = request.width;
+  p.height = request.height;
+  p.count = static_cast<uint32_t>(particle_count_);
+  p.shading = static_cast<uint32_t>(request.style.shading);
+  p.color_by = static_cast<uint32_t>(request.style.color_by);
+  p.uniform_rgba = request.style.uniform_rgba;
+  p.scalar_min = static_cast<float>(scalar_lo);
+  p.scalar_inv_range = scalar_hi > scalar_lo ? static_cast<float>(1.0 / (scalar_hi - scalar_lo))
+                                             : 0.0f;
+  p.large_threshold = options_.large_threshold;
+  p.index_offset = 0;
+  p.large_groups = options_.large_groups;
+
+  vk::Timestamps timestamps(context_, 3);
+  auto run_pass = [&](uint32_t payload, bool decode) {
+    p.payload = payload;
+    std::memcpy(params_.mapped(), &p, sizeof p);
+    context_.submit_and_wait([&](VkCommandBuffer cb) {
+      timestamps.reset(cb);
+      timestamps.write(cb, 0);
+      record_raster(cb);
+      timestamps.write(cb, 1);
+      if (decode) {
+        DecodePush push{keys_.address(), request.want_rgba ? rgba_.address() : 0,
+                        request.want_depth ? depth_.address() : 0, static_cast<uint32_t>(pixels),
+                        request.style.background_rgba};
+        vk::Grid grid = vk::grid_for((pixels + kDecodeGroup - 1) / kDecodeGroup,
+                                     context_.info().max_compute_work_group_count[0]);
+        decode_pass_.dispatch(cb, &push, grid.x, grid.y);
+        timestamps.write(cb, 2);
+      }
+      vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                  VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+    });
+    if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
+    if (decode) frame.timings.resolve_ms = timestamps.elapsed_ms(1, 2);
+  };
+
+  if (request.want_rgba || request.want_depth) run_pass(glsl::kPayloadColor, true);
+  glsl::RasterCounters counters;
+  std::memcpy(&counters, counters_.mapped(), sizeof counters);
+  Clock::time_point readback_start = Clock::now();
+  if (request.want_rgba) {
+    frame.rgba.resize(pixels);
+    rgba_.read(std::as_writable_bytes(std::span(frame.rgba)));
+  }
+  if (request.want_depth) {
+    frame.depth.resize(pixels);
+    depth_.read(std::as_writable_bytes(std::span(frame.depth)));
+  }
+  frame.timings.readback_ms = ms_since(readback_start);
+
+  if (request.want_ids) {
+    run_pass(glsl::kPayloadId, false);
+    std::memcpy(&counters, counters_.mapped(), sizeof counters);
+    readback_start = Clock::now();
+    std::vector<uint64_t> keys(pixels);
+    keys_.read(std::as_writable_bytes(std::span(keys)));
+    frame.ids.resize(pixels);
+    for (uint64_t i = 0; i < pixels; ++i)
+      frame.ids[i] = keys[i] == kBackgroundKey ? -1 : int64_t{key_payload(keys[i])};
+    frame.timings.readback_ms += ms_since(readback_start);
+  }
+
+  frame.counts.input = particle_count_;
+  frame.counts.skipped = counters.skipped;
+  frame.counts.culled = counters.culled;
+  frame.counts.large = counters.large;
+  frame.timings.total_ms = ms_since(start);
+  return frame;
+}
+
+}  // namespace vki

@@ -1,0 +1,49 @@
+// What a renderer is asked for and what it returns for one frame: the delivered arrays (only
+// those requested are produced and read back), particle counts, and per-stage timings.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/style.hpp"
+
+namespace vki {
+
+struct FrameRequest {
+  uint32_t width = 1024, height = 1024;
+  Camera camera;
+  RenderStyle style;
+  bool want_rgba = true;    // RGBA8, background filled in
+  bool want_depth = false;  // float32 ray distance, +inf for background
+  bool want_ids = false;    // int64 input index of the visible particle, -1 for background
+};
+
+struct FrameCounts {
+  uint64_t input = 0;
+  uint64_t skipped = 0;  // non-finite position, or radius not positive and finite
+  uint64_t culled = 0;   // behind the eye, containing the eye, or covering no pixel center
+  uint64_t large = 0;    // drawn by the large-footprint pass
+  uint64_t in_view() const { return input - skipped - culled; }
+};
+
+// Milliseconds. GPU stages come from timestamp queries where the device has them.
+struct FrameTimings {
+  double upload_ms = 0;
+  std::optional<double> render_ms;
+  std::optional<double> resolve_ms;
+  double readback_ms = 0;
+  double total_ms = 0;  // wall clock of the whole render() call
+};
+
+struct Frame {
+  uint32_t width = 0, height = 0;
+  std::vector<uint32_t> rgba;  // row-major, row 0 at the top, red in the low byte
+  std::vector<float> depth;
+  std::vector<int64_t> ids;
+  FrameCounts counts;
+  FrameTimings timings;
+};
+
+}  // namespace vki

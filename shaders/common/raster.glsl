@@ -1,0 +1,123 @@
+// The per-particle and per-pixel work of the compute rasterizer, shared by the small-footprint
+// pass (one thread per particle) and the large-footprint pass (one workgroup per particle).
+// A pixel is covered iff the ray through its center enters the sphere at a distance > 0 from
+// the eye; its key is (float bits of that distance) << 32 | payload, combined with atomicMin.
+#ifndef VKI_RASTER_GLSL
+#define VKI_RASTER_GLSL
+
+#extension GL_EXT_buffer_reference : require
+#extension GL_EXT_scalar_block_layout : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+
+#include "raster_params.glsl"
+#include "shading.glsl"
+
+layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Spheres {
+  vec4 s[];
+};
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars {
+  float v[];
+};
+layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys {
+  uint64_t k[];
+};
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
+  uint count;
+  uint index[];
+};
+
+layout(push_constant, scalar) uniform Push {
+  RasterParams params;
+}
+pc;
+
+bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }
+
+// The sphere's center in camera space (x right, y up, z forward) and its pixel bounding box
+// (i0, j0, i1, j1), inclusive. Returns false when no pixel center can hit it.
+bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
+  RasterParams p = pc.params;
+  vec3 rel = sphere.xyz - p.origin;
+  c = vec3(dot(rel, p.right), dot(rel, p.up), dot(rel, p.forward));
+  float r = sphere.w;
+  box = ivec4(0, 0, -1, -1);
+  // Behind the eye, or containing it (seen from inside, a sphere shows no front surface).
+  if (c.z + r <= 0.0 || dot(c, c) <= r * r) return false;
+  vec2 lo = vec2(-1.0e30), hi = vec2(1.0e30);
+  if (c.z > r) {
+    // Tangent lines from the eye in the xz and yz planes bound the projection exactly; a
+    // denominator rounded to <= 0 (a tangent near 90 degrees off axis) leaves that side open.
+    vec2 cxy = c.xy;
+    vec2 t = sqrt(max(cxy * cxy + c.z * c.z - r * r, vec2(0.0)));
+    vec2 d_lo = c.z * t + cxy * r, d_hi = c.z * t - cxy * r;
+    vec2 n_lo = cxy * t - r * c.z, n_hi = cxy * t + r * c.z;
+    lo = vec2(d_lo.x > 0.0 ? n_lo.x / d_lo.x : -1.0e30, d_lo.y > 0.0 ? n_lo.y / d_lo.y : -1.0e30);
+    hi = vec2(d_hi.x > 0.0 ? n_hi.x / d_hi.x : 1.0e30, d_hi.y > 0.0 ? n_hi.y / d_hi.y : 1.0e30);
+  }
+  // Image-plane coordinates to pixel-center units; a small margin absorbs rounding, since every
+  // pixel in the box is tested exactly anyway.
+  const float margin = 0.02;
+  vec2 size = vec2(p.width, p.height);
+  float x0 = (lo.x / p.tan_x + 1.0) * 0.5 * size.x - 0.5 - margin;
+  float x1 = (hi.x / p.tan_x + 1.0) * 0.5 * size.x - 0.5 + margin;
+  float y0 = (1.0 - hi.y / p.tan_y) * 0.5 * size.y - 0.5 - margin;
+  float y1 = (1.0 - lo.y / p.tan_y) * 0.5 * size.y - 0.5 + margin;
+  x0 = clamp(ceil(x0), 0.0, size.x);
+  y0 = clamp(ceil(y0), 0.0, size.y);
+  x1 = clamp(floor(x1), -1.0, size.x - 1.0);
+  y1 = clamp(floor(y1), -1.0, size.y - 1.0);
+  box = ivec4(int(x0), int(y0), int(x1), int(y1));
+  return box.x <= box.z && box.y <= box.w;
+}
+
+// The unit ray through the center of pixel (i, j), in camera space.
+vec3 pixel_ray(int i, int j) {
+  RasterParams p = pc.params;
+  float ndc_x = (2.0 * (float(i) + 0.5)) / float(p.width) - 1.0;
+  float ndc_y = 1.0 - (2.0 * (float(j) + 0.5)) / float(p.height);
+  return normalize(vec3(ndc_x * p.tan_x, ndc_y * p.tan_y, 1.0));
+}
+
+// Distance along unit ray d to where it enters the sphere (c, r), or -1 if it misses or enters
+// behind the eye. Uses the perpendicular-offset form, stable for small spheres far away.
+float ray_sphere_entry(vec3 d, vec3 c, float r) {
+  float b = dot(c, d);
+  vec3 perpendicular = c - b * d;
+  float disc = r * r - dot(perpendicular, perpendicular);
+  if (disc < 0.0 || b <= 0.0) return -1.0;
+  float len = length(c);
+  float outside = (len - r) * (len + r);  // |c|^2 - r^2 without cancellation
+  if (outside <= 0.0) return -1.0;
+  return outside / (b + sqrt(disc));
+}
+
+void raster_pixel(int i, int j, vec3 c, float r, uint index) {
+  RasterParams p = pc.params;
+  vec3 d = pixel_ray(i, j);
+  float t = ray_sphere_entry(d, c, r);
+  if (t <= 0.0) return;
+  // Address the row, so that images of more than 2^32 pixels index correctly.
+  Keys row = Keys(p.keys + (uint64_t(j) * p.width) * 8ul);
+  uint pixel = uint(i);
+  uint64_t depth = uint64_t(floatBitsToUint(t)) << 32;
+  // Early depth test before shading: keys only decrease, so a stale read costs at most an
+  // unneeded atomic, never a wrong pixel.
+  if (depth > row.k[pixel]) return;
+  uint payload;
+  if (p.payload == kPayloadId) {
+    payload = index + p.index_offset;
+  } else {
+    float s = p.scalars != 0ul ? Scalars(p.scalars).v[index] : 0.0;
+    vec3 base = base_color(p.color_by, p.uniform_rgba, index + p.index_offset, s, p.scalar_min,
+                           p.scalar_inv_range);
+    vec3 offset = t * d - c;
+    float len = length(offset);
+    vec3 normal = len > 0.0 ? offset / len : -d;
+    payload = pack_rgba8(shade(p.shading, base, normal, d));
+  }
+  uint64_t key = depth | payload;
+  if (key < row.k[pixel]) atomicMin(row.k[pixel], key);
+}
+
+#endif

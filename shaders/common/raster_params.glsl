@@ -1,0 +1,56 @@
+// The frame parameters of the compute rasterizer, one layout for the shaders (a buffer reached
+// by device address, scalar layout) and the host (a plain C++ struct of the same fields).
+#ifndef VKI_RASTER_PARAMS_GLSL
+#define VKI_RASTER_PARAMS_GLSL
+#include "shared.glsl"
+
+#ifdef __cplusplus
+VKI_SHARED_BEGIN
+struct RasterParams {
+#else
+layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer RasterParams {
+#endif
+  uint64_t spheres;     // vec4 per particle: x, y, z relative to `origin`, radius
+  uint64_t scalars;     // float per particle, or 0
+  uint64_t keys;        // uint64 per pixel, row-major, row 0 at the top
+  uint64_t large_list;  // uint count, then particle indices for the large-footprint pass
+  uint64_t counters;    // RasterCounters
+  vec3 origin;          // subtracted from positions first (zero when the host rebased them)
+  float tan_x;          // half-width of the image plane at distance 1
+  vec3 right;           // camera basis in the particles' frame
+  float tan_y;          // half-height of the image plane at distance 1
+  vec3 up;
+  uint width;
+  vec3 forward;
+  uint height;
+  uint count;           // particles
+  uint payload;         // kPayloadColor or kPayloadId
+  uint shading;         // kShading*
+  uint color_by;        // kColor*
+  uint uniform_rgba;
+  float scalar_min;
+  float scalar_inv_range;
+  uint large_threshold;  // footprints of more pixels than this go to the large pass
+  uint index_offset;     // added to local indices for ID payloads (global numbering)
+  uint large_groups;     // workgroups of the large pass
+};
+
+// Counters the passes accumulate, read back for the frame statistics.
+#ifdef __cplusplus
+struct RasterCounters {
+#else
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounters {
+#endif
+  uint skipped;  // non-finite position or radius not positive and finite
+  uint culled;   // behind the eye, containing the eye, or outside the image
+  uint large;    // footprints sent to the large pass
+};
+
+const uint kPayloadColor = 0u;
+const uint kPayloadId = 1u;
+
+#ifdef __cplusplus
+VKI_SHARED_END
+#endif
+
+#endif

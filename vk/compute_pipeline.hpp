@@ -1,0 +1,42 @@
+// A compute pipeline built from embedded SPIR-V. Shaders read every buffer through device
+// addresses, so the only interface is a push-constant block of `push_constant_bytes`; there are
+// no descriptor sets to manage.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <span>
+
+namespace vki::vk {
+
+class Context;
+
+class ComputePipeline {
+ public:
+  ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t push_constant_bytes);
+  ~ComputePipeline();
+  ComputePipeline(const ComputePipeline&) = delete;
+  ComputePipeline& operator=(const ComputePipeline&) = delete;
+
+  // Binds the pipeline, pushes `constants` and dispatches `groups` workgroups.
+  void dispatch(VkCommandBuffer cb, const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
+                uint32_t groups_z = 1) const;
+
+ private:
+  void release();
+
+  Context& context_;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  uint32_t push_constant_bytes_;
+};
+
+// Splits `groups` workgroups into an (x, y) grid within the device's per-dimension limit; the
+// shader recovers the flat index as gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x.
+struct Grid {
+  uint32_t x, y;
+};
+Grid grid_for(uint64_t groups, uint32_t max_per_dimension);
+
+}  // namespace vki::vk

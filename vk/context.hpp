@@ -1,0 +1,69 @@
+// The headless Vulkan context: an instance with no surface or window extension, the chosen
+// device with the features vkinsitu uses (64-bit buffer atomics, timeline semaphores, buffer
+// device addresses, scalar block layout, external memory where present), one compute queue, and
+// blocking submission ordered by a timeline semaphore. With validation on, the Khronos
+// validation layer reports through a messenger that counts every message, so a test can fail on
+// the first one.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vk/device_info.hpp"
+
+namespace vki::vk {
+
+struct ContextOptions {
+  std::string device = "auto";  // see device_select.hpp; VKINSITU_DEVICE overrides "auto"
+  bool validation = false;      // also switched on by VKINSITU_VALIDATION=1
+};
+
+// Every physical device the loader sees, described. Needs no device to be created.
+std::vector<DeviceInfo> enumerate_devices();
+
+class Context {
+ public:
+  explicit Context(const ContextOptions& options = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkDevice device() const { return device_; }
+  VkPhysicalDevice physical_device() const { return physical_; }
+  VkQueue queue() const { return queue_; }
+  uint32_t queue_family() const { return queue_family_; }
+  const DeviceInfo& info() const { return info_; }
+  const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
+  bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+
+  // Validation messages (warnings and errors) seen so far.
+  uint64_t validation_messages() const { return validation_messages_.load(); }
+
+  // Records commands into a fresh command buffer, submits it, and waits for it to finish.
+  void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+ private:
+  void release();
+  static VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(
+      VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
+      const VkDebugUtilsMessengerCallbackDataEXT* data, void* self);
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  uint32_t queue_family_ = 0;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  VkSemaphore submit_timeline_ = VK_NULL_HANDLE;
+  uint64_t submit_value_ = 0;
+  DeviceInfo info_;
+  VkPhysicalDeviceMemoryProperties memory_{};
+  std::atomic<uint64_t> validation_messages_{0};
+};
+
+}  // namespace vki::vk
