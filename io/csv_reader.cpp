@@ -1,6 +1,7 @@
 // CSV particle reader; see csv_reader.hpp for the accepted format.
 #include "io/csv_reader.hpp"
 
+#include <array>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -29,7 +30,8 @@ Particles read_csv_particles(const std::string& path, const std::string& scalar_
   particles.source = path;
   while (reader.next(line)) {
     if (is_skipped(line)) continue;
-    split_commas(line, fields);
+    split(line, ',', fields);
+    for (std::string_view& field : fields) field = trim(field);
     if (rows) {
       rows->append(fields, reader, particles);
     } else {
@@ -38,7 +40,7 @@ Particles read_csv_particles(const std::string& path, const std::string& scalar_
                    reader.where());
     }
   }
-  VKI_REQUIRE(rows, UsageError, path << ": no header line (the file has no data)");
+  VKI_REQUIRE(rows, UsageError, path << ": no header line (the file is empty or only comments)");
   return particles;
 }
 

@@ -29,18 +29,11 @@ std::uint64_t parse_count(std::string_view text, std::string_view what, std::uin
   return *value;
 }
 
-// The part of a generator spec after "kind:", split on `separator`; empty when there is none.
+// The arguments after "kind:" of a generator spec, split on `separator`.
 std::vector<std::string_view> arguments(std::string_view spec, char separator) {
   std::vector<std::string_view> parts;
-  const std::size_t colon = spec.find(':');
-  if (colon == std::string_view::npos) return parts;
-  std::string_view rest = spec.substr(colon + 1);
-  while (true) {
-    const std::size_t end = rest.find(separator);
-    parts.push_back(rest.substr(0, end));
-    if (end == std::string_view::npos) return parts;
-    rest.remove_prefix(end + 1);
-  }
+  split(spec.substr(spec.find(':') + 1), separator, parts);
+  return parts;
 }
 
 Particles generate(std::string_view spec) {

@@ -34,8 +34,9 @@ class LineReader {
 
 std::string_view trim(std::string_view text);
 
-// Splits on commas and trims each field; "a, b," gives {"a", "b", ""}.
-void split_commas(std::string_view line, std::vector<std::string_view>& fields);
+// Splits on every separator, keeping blanks and empty fields: "a, b," on ',' gives
+// {"a", " b", ""}.
+void split(std::string_view line, char separator, std::vector<std::string_view>& fields);
 // Splits on runs of spaces and tabs; leading and trailing blanks give no empty fields.
 void split_blanks(std::string_view line, std::vector<std::string_view>& fields);
 

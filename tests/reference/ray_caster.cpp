@@ -1,0 +1,84 @@
+#include "tests/reference/ray_caster.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "shaders/common/shading.glsl"
+
+namespace vki::test {
+namespace {
+
+struct CameraSpaceSphere {
+  glm::dvec3 c;
+  double r;
+  bool valid;
+};
+
+// Entry distance of the unit ray d into sphere (c, r), or -1: same contract as the shader's
+// ray_sphere_entry, evaluated in double precision.
+double entry_distance(const glm::dvec3& d, const glm::dvec3& c, double r) {
+  double b = glm::dot(c, d);
+  glm::dvec3 perpendicular = c - b * d;
+  double disc = r * r - glm::dot(perpendicular, perpendicular);
+  double len = glm::length(c);
+  double outside = (len - r) * (len + r);
+  if (disc < 0 || b <= 0 || outside <= 0) return -1;
+  return outside / (b + std::sqrt(disc));
+}
+
+}  // namespace
+
+ReferenceImage reference_render(const Particles& particles, const FrameRequest& request) {
+  const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
+  std::vector<CameraSpaceSphere> spheres;
+  spheres.reserve(particles.size());
+  for (const Sphere& s : particles.spheres) {
+    glm::dvec3 rel = glm::dvec3(s.x, s.y, s.z) - request.camera.eye;
+    bool valid = std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
+                 std::isfinite(s.radius) && s.radius > 0;
+    spheres.push_back({{glm::dot(rel, basis.right), glm::dot(rel, basis.up),
+                        glm::dot(rel, basis.forward)},
+                       s.radius,
+                       valid});
+  }
+  auto [lo, hi] = scalar_range(request.style, particles);
+  const RenderStyle& style = request.style;
+
+  ReferenceImage image;
+  image.width = request.width;
+  image.height = request.height;
+  const size_t pixels = size_t{request.width} * request.height;
+  image.ids.assign(pixels, -1);
+  image.depth.assign(pixels, std::numeric_limits<double>::infinity());
+  image.rgba.assign(pixels, style.background_rgba);
+  for (uint32_t j = 0; j < request.height; ++j) {
+    for (uint32_t i = 0; i < request.width; ++i) {
+      double ndc_x = 2.0 * (i + 0.5) / request.width - 1.0;
+      double ndc_y = 1.0 - 2.0 * (j + 0.5) / request.height;
+      glm::dvec3 d = glm::normalize(glm::dvec3(ndc_x * basis.tan_x, ndc_y * basis.tan_y, 1.0));
+      size_t p = size_t{j} * request.width + i;
+      for (size_t k = 0; k < spheres.size(); ++k) {
+        if (!spheres[k].valid) continue;
+        double t = entry_distance(d, spheres[k].c, spheres[k].r);
+        if (t > 0 && t < image.depth[p]) {  // strict: on a tie the smaller index stays
+          image.depth[p] = t;
+          image.ids[p] = static_cast<int64_t>(k);
+        }
+      }
+      if (image.ids[p] < 0) continue;
+      size_t k = static_cast<size_t>(image.ids[p]);
+      float scalar = particles.has_scalar() ? static_cast<float>(particles.scalar[k]) : 0.0f;
+      glm::vec3 base = glsl::base_color(
+          static_cast<uint32_t>(style.color_by), style.uniform_rgba, static_cast<uint32_t>(k),
+          scalar, static_cast<float>(lo), hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.0f);
+      glm::dvec3 normal = glm::normalize(image.depth[p] * d - spheres[k].c);
+      image.rgba[p] = glsl::pack_rgba8(glsl::shade(static_cast<uint32_t>(style.shading), base,
+                                                   glm::vec3(normal), glm::vec3(d)));
+    }
+  }
+  return image;
+}
+
+}  // namespace vki::test

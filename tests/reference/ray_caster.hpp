@@ -1,0 +1,24 @@
+// The reference renderer the tests trust: a brute-force CPU ray caster in double precision.
+// Every pixel's center ray is intersected with every sphere (no bounding boxes, no culling
+// shortcuts), the nearest entry in front of the eye wins, ties go to the smaller index. Colours
+// use the same shading formulas as the shaders (shaders/common/shading.glsl compiled as C++).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "io/particles.hpp"
+#include "render/frame.hpp"
+
+namespace vki::test {
+
+struct ReferenceImage {
+  uint32_t width = 0, height = 0;
+  std::vector<int64_t> ids;   // -1 for background
+  std::vector<double> depth;  // +inf for background
+  std::vector<uint32_t> rgba;
+};
+
+ReferenceImage reference_render(const Particles& particles, const FrameRequest& request);
+
+}  // namespace vki::test
