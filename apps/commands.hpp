@@ -2,9 +2,8 @@
 // the function that runs it; main() maps UsageError to exit status 2 and other errors to 1.
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace vki::apps {
 

@@ -2,7 +2,6 @@
 // uses, and which one `--device` would choose.
 #include <cstdio>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
@@ -59,8 +58,10 @@ nlohmann::json cuda_view(const std::vector<vk::DeviceInfo>& vulkan) {
     nlohmann::json match = nullptr;
     for (const auto& v : vulkan)
       if (std::equal(c.uuid.begin(), c.uuid.end(), v.uuid.begin())) match = v.index;
-    out["devices"].push_back({{"index", c.index}, {"name", c.name},
-                              {"uuid", vk::uuid_string(c.uuid)}, {"vulkan_device", match}});
+    out["devices"].push_back({{"index", c.index},
+                              {"name", c.name},
+                              {"uuid", vk::uuid_string(c.uuid)},
+                              {"vulkan_device", match}});
   }
   return out;
 #else
@@ -80,9 +81,10 @@ void print_text(const std::vector<vk::DeviceInfo>& devices, long chosen) {
                 vk::api_version_string(d.api_version).c_str(), d.driver_name.c_str(),
                 d.driver_info.c_str());
     std::printf("    uuid %s\n", vk::uuid_string(d.uuid).c_str());
-    std::printf("    largest allocation %.1f MiB, storage buffer range %.1f MiB, local heap %.1f GiB\n",
-                d.max_memory_allocation_size / 1048576.0, d.max_storage_buffer_range / 1048576.0,
-                d.device_local_heap_bytes / 1073741824.0);
+    std::printf(
+        "    largest allocation %.1f MiB, storage buffer range %.1f MiB, local heap %.1f GiB\n",
+        d.max_memory_allocation_size / 1048576.0, d.max_storage_buffer_range / 1048576.0,
+        d.device_local_heap_bytes / 1073741824.0);
     std::printf(
         "    64-bit buffer atomics %s, timeline semaphores %s, device addresses %s, timestamps "
         "%s\n    external memory fd %s, external semaphore fd %s\n",
@@ -118,6 +120,7 @@ Run add_info_command(CLI::App& app) {
       if (chosen < 0) out["error"] = why_none;
       out["cuda"] = cuda_view(devices);
       std::cout << out.dump(2) << "\n";
+      if (chosen < 0) std::fprintf(stderr, "vkinsitu: error: %s\n", why_none.c_str());
     } else {
       print_text(devices, chosen);
       nlohmann::json cuda = cuda_view(devices);

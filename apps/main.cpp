@@ -1,9 +1,23 @@
 // vkinsitu: in situ visualization of particle simulations with headless Vulkan.
 #include <cstdio>
 #include <map>
+#include <string>
 
 #include "apps/commands.hpp"
 #include "util/error.hpp"
+
+namespace {
+
+// CLI11 accepts `--flag ''` as given-but-empty; every option of ours needs a value.
+void require_values(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0 || option->get_expected_max() == 0) continue;
+    for (const std::string& value : option->results())
+      VKI_REQUIRE(!value.empty(), vki::UsageError, option->get_name() << ": empty value");
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,6 +28,16 @@ int main(int argc, char** argv) {
   for (auto add : {vki::apps::add_info_command, vki::apps::add_render_command}) {
     vki::apps::Run run = add(app);
     commands[app.get_subcommands({}).back()] = run;
+  }
+  if (argc > 1) {
+    std::string first = argv[1];
+    bool known = first == "-h" || first == "--help";
+    for (auto& [command, run] : commands) known = known || command->get_name() == first;
+    if (!known) {
+      std::fprintf(stderr, "vkinsitu: error: unknown %s '%s' (commands: info, render)\n",
+                   first[0] == '-' ? "option" : "command", first.c_str());
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);
@@ -26,8 +50,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    for (auto& [command, run] : commands)
-      if (command->parsed()) return run();
+    for (auto& [command, run] : commands) {
+      if (!command->parsed()) continue;
+      require_values(*command);
+      return run();
+    }
   } catch (const vki::UsageError& e) {
     std::fprintf(stderr, "vkinsitu: error: %s\n", e.what());
     return 2;

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
+#include "io/atomic_file.hpp"
 #include "io/npy.hpp"
 #include "io/particle_source.hpp"
 #include "io/png_writer.hpp"
@@ -78,11 +78,11 @@ void print_summary(const RenderFlags& f, const Frame& frame, const vk::DeviceInf
   std::printf("particles: %llu input, %llu skipped (invalid), %llu culled, %llu in view\n",
               (unsigned long long)c.input, (unsigned long long)c.skipped,
               (unsigned long long)c.culled, (unsigned long long)c.in_view());
-  std::printf("stage ms:  load %.2f | upload %.2f | render %s | resolve %s | readback %.2f | "
-              "encode %.2f | total %.2f\n",
-              load_ms, frame.timings.upload_ms, gpu(frame.timings.render_ms).c_str(),
-              gpu(frame.timings.resolve_ms).c_str(), frame.timings.readback_ms, encode_ms,
-              total_ms);
+  std::printf(
+      "stage ms:  load %.2f | upload %.2f | render %s | resolve %s | readback %.2f | "
+      "encode %.2f | total %.2f\n",
+      load_ms, frame.timings.upload_ms, gpu(frame.timings.render_ms).c_str(),
+      gpu(frame.timings.resolve_ms).c_str(), frame.timings.readback_ms, encode_ms, total_ms);
 }
 
 nlohmann::json to_json(const RenderFlags& f, const Frame& frame, const vk::DeviceInfo& device,
@@ -92,37 +92,56 @@ nlohmann::json to_json(const RenderFlags& f, const Frame& frame, const vk::Devic
   };
   const FrameCounts& c = frame.counts;
   return {
-      {"device", {{"name", device.name}, {"type", vk::device_type_name(device.type)},
-                  {"uuid", vk::uuid_string(device.uuid)}}},
+      {"device",
+       {{"name", device.name},
+        {"type", vk::device_type_name(device.type)},
+        {"uuid", vk::uuid_string(device.uuid)}}},
       {"image", {{"path", f.out}, {"width", frame.width}, {"height", frame.height}}},
-      {"particles", {{"input", c.input}, {"skipped", c.skipped}, {"culled", c.culled},
-                     {"in_view", c.in_view()}, {"large_footprint", c.large}}},
-      {"timings_ms", {{"load", load_ms}, {"upload", frame.timings.upload_ms},
-                      {"render", optional(frame.timings.render_ms)},
-                      {"resolve", optional(frame.timings.resolve_ms)},
-                      {"readback", frame.timings.readback_ms}, {"encode", encode_ms},
-                      {"total", total_ms}}},
+      {"particles",
+       {{"input", c.input},
+        {"skipped", c.skipped},
+        {"culled", c.culled},
+        {"in_view", c.in_view()},
+        {"large_footprint", c.large}}},
+      {"timings_ms",
+       {{"load", load_ms},
+        {"upload", frame.timings.upload_ms},
+        {"render", optional(frame.timings.render_ms)},
+        {"resolve", optional(frame.timings.resolve_ms)},
+        {"readback", frame.timings.readback_ms},
+        {"encode", encode_ms},
+        {"total", total_ms}}},
   };
 }
 
-// Writes every requested output; if one fails, removes those already written.
+// Writes every requested output; they appear together, or (on any error) none of them does and
+// files already at those paths stay as they were.
 double write_outputs(const RenderFlags& f, const Frame& frame) {
   Clock::time_point start = Clock::now();
-  std::vector<std::string> written;
-  try {
-    write_png_rgba8(f.out, reinterpret_cast<const uint8_t*>(frame.rgba.data()), frame.width,
-                    frame.height);
-    written.push_back(f.out);
-    if (!f.depth_out.empty()) {
-      write_npy_f32(f.depth_out, frame.depth.data(), frame.height, frame.width);
-      written.push_back(f.depth_out);
-    }
-    if (!f.id_out.empty()) write_npy_i64(f.id_out, frame.ids.data(), frame.height, frame.width);
-  } catch (...) {
-    for (const auto& path : written) std::filesystem::remove(path);
-    throw;
-  }
+  StagedFiles files;
+  write_png_rgba8(files, f.out, reinterpret_cast<const uint8_t*>(frame.rgba.data()), frame.width,
+                  frame.height);
+  if (!f.depth_out.empty())
+    write_npy_f32(files, f.depth_out, frame.depth.data(), frame.height, frame.width);
+  if (!f.id_out.empty())
+    write_npy_i64(files, f.id_out, frame.ids.data(), frame.height, frame.width);
+  files.commit();
   return ms_since(start);
+}
+
+// The outputs must be distinct files, however they are spelled.
+void check_distinct_outputs(const RenderFlags& f) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, fs::path>> outputs = {{"--out", f.out}};
+  if (!f.depth_out.empty()) outputs.push_back({"--depth-out", f.depth_out});
+  if (!f.id_out.empty()) outputs.push_back({"--id-out", f.id_out});
+  for (auto& [flag, path] : outputs) path = fs::weakly_canonical(fs::absolute(path));
+  for (size_t i = 0; i < outputs.size(); ++i)
+    for (size_t j = i + 1; j < outputs.size(); ++j)
+      VKI_REQUIRE(outputs[i].second != outputs[j].second, UsageError,
+                  outputs[i].first << " and " << outputs[j].first << " name the same file "
+                                   << outputs[i].second.string()
+                                   << "; they must name different files");
 }
 
 int run_render(const RenderFlags& f) {
@@ -130,13 +149,16 @@ int run_render(const RenderFlags& f) {
   check_output_path(f.out, "--out", ".png");
   if (!f.depth_out.empty()) check_output_path(f.depth_out, "--depth-out", ".npy");
   if (!f.id_out.empty()) check_output_path(f.id_out, "--id-out", ".npy");
-  VKI_REQUIRE(f.out != f.depth_out && f.out != f.id_out &&
-                  (f.depth_out.empty() || f.depth_out != f.id_out),
-              UsageError, "--out, --depth-out and --id-out must name different files");
+  check_distinct_outputs(f);
   parse_extent(f.size, "--size");  // before the load, which may be slow
 
   Clock::time_point load_start = Clock::now();
-  Particles particles = load_particles(f.particles, f.scalar_column);
+  Particles particles;
+  try {
+    particles = load_particles(f.particles, f.scalar_column);
+  } catch (const std::bad_alloc&) {
+    throw UsageError("--particles " + f.particles + ": not enough host memory to load it");
+  }
   double load_ms = ms_since(load_start);
   FrameRequest request = make_request(f, particles);
 
@@ -168,8 +190,7 @@ Run add_render_command(CLI::App& app) {
   cmd->add_option("--camera", f->camera, "eye=x,y,z:target=x,y,z:up=x,y,z:fov=DEG");
   cmd->add_option("--view", f->view, "Auto-fitted view: iso (default), front, top, side");
   cmd->add_option("--shading", f->shading, "flat | lambert | phong")->capture_default_str();
-  cmd->add_option("--color-by", f->color_by, "auto | uniform | id | scalar")
-      ->capture_default_str();
+  cmd->add_option("--color-by", f->color_by, "auto | uniform | id | scalar")->capture_default_str();
   cmd->add_option("--color", f->color, "Uniform colour r,g,b (0..255)")->capture_default_str();
   cmd->add_option("--scalar-column", f->scalar_column, "Column holding the scalar (CSV, LAMMPS)");
   cmd->add_option("--scalar-range", f->scalar_range, "Colour map range lo,hi (default: data)");

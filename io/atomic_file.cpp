@@ -11,8 +11,6 @@
 
 namespace vki {
 
-namespace {
-
 // Owns the temporary file until commit(): on every other way out, including exceptions from the
 // callback, it closes and removes it. The methods return 0 or an errno value, captured at once
 // because building the error message may clobber errno.
@@ -53,20 +51,34 @@ class TemporaryFile {
   bool committed_ = false;
 };
 
-}  // namespace
+StagedFiles::StagedFiles() = default;
+StagedFiles::~StagedFiles() = default;
 
-void write_file_atomically(const std::string& path, const std::function<void(std::FILE*)>& write) {
-  TemporaryFile temporary(path + ".tmp-" + std::to_string(::getpid()));
-  if (const int error = temporary.open()) {
+void StagedFiles::stage(const std::string& path, const std::function<void(std::FILE*)>& write) {
+  auto temporary = std::make_unique<TemporaryFile>(path + ".tmp-" + std::to_string(::getpid()));
+  if (const int error = temporary->open()) {
     throw UsageError(path + ": cannot open for writing: " + std::strerror(error));
   }
-  write(temporary.file());
-  if (const int error = temporary.close()) {
+  write(temporary->file());
+  if (const int error = temporary->close()) {
     throw Error(path + ": write failed: " + std::strerror(error));
   }
-  if (const int error = temporary.commit(path)) {
-    throw UsageError(path + ": cannot replace the file: " + std::strerror(error));
+  files_.push_back(std::move(temporary));
+  targets_.push_back(path);
+}
+
+void StagedFiles::commit() {
+  for (size_t i = 0; i < files_.size(); ++i) {
+    if (const int error = files_[i]->commit(targets_[i])) {
+      throw UsageError(targets_[i] + ": cannot replace the file: " + std::strerror(error));
+    }
   }
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(std::FILE*)>& write) {
+  StagedFiles files;
+  files.stage(path, write);
+  files.commit();
 }
 
 }  // namespace vki

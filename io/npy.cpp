@@ -181,8 +181,8 @@ void read_rows(std::ifstream& in, std::uint64_t rows, std::size_t cols, const st
   }
 }
 
-void write_npy(const std::string& path, std::string_view descr, const void* data,
-               std::size_t item_size, std::size_t rows, std::size_t cols) {
+void write_npy(StagedFiles& files, const std::string& path, std::string_view descr,
+               const void* data, std::size_t item_size, std::size_t rows, std::size_t cols) {
   std::string header = "{'descr': '" + std::string(descr) +
                        "', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
                        std::to_string(cols) + "), }";
@@ -195,7 +195,7 @@ void write_npy(const std::string& path, std::string_view descr, const void* data
   const auto length = static_cast<std::uint16_t>(header.size());
   const unsigned char prefix_tail[4] = {1, 0, static_cast<unsigned char>(length & 0xff),
                                         static_cast<unsigned char>(length >> 8)};
-  write_file_atomically(path, [&](std::FILE* file) {
+  files.stage(path, [&](std::FILE* file) {
     std::fwrite(kMagic.data(), 1, kMagic.size(), file);
     std::fwrite(prefix_tail, 1, sizeof prefix_tail, file);
     std::fwrite(header.data(), 1, header.size(), file);
@@ -267,13 +267,27 @@ Particles read_npy_particles(const std::string& path) {
   return particles;
 }
 
+void write_npy_f32(StagedFiles& files, const std::string& path, const float* data, std::size_t rows,
+                   std::size_t cols) {
+  write_npy(files, path, "<f4", data, sizeof(float), rows, cols);
+}
+
+void write_npy_i64(StagedFiles& files, const std::string& path, const std::int64_t* data,
+                   std::size_t rows, std::size_t cols) {
+  write_npy(files, path, "<i8", data, sizeof(std::int64_t), rows, cols);
+}
+
 void write_npy_f32(const std::string& path, const float* data, std::size_t rows, std::size_t cols) {
-  write_npy(path, "<f4", data, sizeof(float), rows, cols);
+  StagedFiles files;
+  write_npy_f32(files, path, data, rows, cols);
+  files.commit();
 }
 
 void write_npy_i64(const std::string& path, const std::int64_t* data, std::size_t rows,
                    std::size_t cols) {
-  write_npy(path, "<i8", data, sizeof(std::int64_t), rows, cols);
+  StagedFiles files;
+  write_npy_i64(files, path, data, rows, cols);
+  files.commit();
 }
 
 }  // namespace vki

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "io/atomic_file.hpp"
 #include "io/particles.hpp"
 
 namespace vki {
@@ -23,5 +24,10 @@ Particles read_npy_particles(const std::string& path);
 void write_npy_f32(const std::string& path, const float* data, std::size_t rows, std::size_t cols);
 void write_npy_i64(const std::string& path, const std::int64_t* data, std::size_t rows,
                    std::size_t cols);
+// The same, staged into `files` to appear together with other outputs on files.commit().
+void write_npy_f32(StagedFiles& files, const std::string& path, const float* data, std::size_t rows,
+                   std::size_t cols);
+void write_npy_i64(StagedFiles& files, const std::string& path, const std::int64_t* data,
+                   std::size_t rows, std::size_t cols);
 
 }  // namespace vki

@@ -15,12 +15,19 @@ namespace vki {
 
 void write_png_rgba8(const std::string& path, const std::uint8_t* rgba, std::uint32_t width,
                      std::uint32_t height) {
+  StagedFiles files;
+  write_png_rgba8(files, path, rgba, width, height);
+  files.commit();
+}
+
+void write_png_rgba8(StagedFiles& files, const std::string& path, const std::uint8_t* rgba,
+                     std::uint32_t width, std::uint32_t height) {
   VKI_REQUIRE(width > 0 && height > 0, UsageError,
               path << ": cannot write an empty " << width << "x" << height << " PNG");
   // libpng takes the row stride as a png_int_32.
   VKI_REQUIRE(width <= std::numeric_limits<png_int_32>::max() / 4, UsageError,
               path << ": a PNG " << width << " pixels wide is too wide to write");
-  write_file_atomically(path, [&](std::FILE* file) {
+  files.stage(path, [&](std::FILE* file) {
     png_image image;
     std::memset(&image, 0, sizeof image);
     image.version = PNG_IMAGE_VERSION;

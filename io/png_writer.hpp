@@ -7,11 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.hpp"
+
 namespace vki {
 
 // Throws UsageError for an empty image or a path that cannot be written, Error if libpng fails.
 void write_png_rgba8(const std::string& path, const std::uint8_t* rgba, std::uint32_t width,
                      std::uint32_t height);
+// The same, staged into `files` to appear together with other outputs on files.commit().
+void write_png_rgba8(StagedFiles& files, const std::string& path, const std::uint8_t* rgba,
+                     std::uint32_t width, std::uint32_t height);
 
 // Reads any PNG converted to 8-bit RGBA; throws UsageError naming the path if it cannot.
 std::vector<std::uint8_t> read_png_rgba8(const std::string& path, std::uint32_t& width,

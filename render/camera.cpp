@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-
 #include <glm/geometric.hpp>
+#include <numbers>
 
 #include "util/error.hpp"
 #include "util/parse.hpp"
@@ -23,8 +22,9 @@ CameraBasis camera_basis(const Camera& camera, uint32_t width, uint32_t height) 
               "--camera: fov must be between 0 and 180 degrees, got " << camera.fov_y_deg);
   glm::dvec3 view = camera.target - camera.eye;
   double distance = glm::length(view);
-  VKI_REQUIRE(distance > 0 && std::isfinite(distance), UsageError,
-              "--camera: eye and target must differ");
+  VKI_REQUIRE(std::isfinite(distance), UsageError,
+              "--camera: the distance from eye to target overflows double precision");
+  VKI_REQUIRE(distance > 0, UsageError, "--camera: eye and target must differ");
   CameraBasis b;
   b.forward = view / distance;
   glm::dvec3 side = glm::cross(b.forward, camera.up);

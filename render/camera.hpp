@@ -6,9 +6,8 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-
 #include <glm/vec3.hpp>
+#include <string>
 
 #include "io/particles.hpp"
 

@@ -114,8 +114,8 @@ Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& 
               "--size: width and height must be at least 1");
   VKI_REQUIRE(pixels <= max_pixels(), UsageError,
               "--size " << request.width << "x" << request.height << ": the key image needs "
-                        << pixels * 8 << " bytes; " << context_.info().name
-                        << " allows at most " << max_pixels() << " pixels per image ("
+                        << pixels * 8 << " bytes; " << context_.info().name << " allows at most "
+                        << max_pixels() << " pixels per image ("
                         << context_.info().max_memory_allocation_size << " bytes per buffer)");
   const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
 
@@ -147,8 +147,8 @@ Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& 
   p.color_by = static_cast<uint32_t>(request.style.color_by);
   p.uniform_rgba = request.style.uniform_rgba;
   p.scalar_min = static_cast<float>(scalar_lo);
-  p.scalar_inv_range = scalar_hi > scalar_lo ? static_cast<float>(1.0 / (scalar_hi - scalar_lo))
-                                             : 0.0f;
+  p.scalar_inv_range =
+      scalar_hi > scalar_lo ? static_cast<float>(1.0 / (scalar_hi - scalar_lo)) : 0.0f;
   p.large_threshold = options_.large_threshold;
   p.index_offset = 0;
   p.large_groups = options_.large_groups;

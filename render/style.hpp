@@ -11,8 +11,8 @@
 
 namespace vki {
 
-enum class Shading : uint32_t { Flat = 0, Lambert = 1, Phong = 2 };   // shading.glsl kShading*
-enum class ColorBy : uint32_t { Uniform = 0, Id = 1, Scalar = 2 };  // shading.glsl kColor*
+enum class Shading : uint32_t { Flat = 0, Lambert = 1, Phong = 2 };  // shading.glsl kShading*
+enum class ColorBy : uint32_t { Uniform = 0, Id = 1, Scalar = 2 };   // shading.glsl kColor*
 
 struct RenderStyle {
   Shading shading = Shading::Phong;

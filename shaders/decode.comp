@@ -8,12 +8,8 @@
 
 layout(local_size_x = 256) in;
 
-layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Keys {
-  uint64_t k[];
-};
-layout(buffer_reference, scalar, buffer_reference_align = 4) writeonly buffer Words {
-  uint w[];
-};
+layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Keys { uint64_t k[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) writeonly buffer Words { uint w[]; };
 
 layout(push_constant, scalar) uniform Push {
   uint64_t keys;
@@ -25,12 +21,11 @@ layout(push_constant, scalar) uniform Push {
 pc;
 
 void main() {
-  uint pixel = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u +
-               gl_LocalInvocationID.x;
+  uint pixel =
+      (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u + gl_LocalInvocationID.x;
   if (pixel >= pc.pixels) return;
   uint64_t key = Keys(pc.keys).k[pixel];
   bool background = key == 0xfffffffffffffffful;
   if (pc.rgba != 0ul) Words(pc.rgba).w[pixel] = background ? pc.background_rgba : uint(key);
-  if (pc.depth != 0ul)
-    Words(pc.depth).w[pixel] = background ? 0x7f800000u : uint(key >> 32);
+  if (pc.depth != 0ul) Words(pc.depth).w[pixel] = background ? 0x7f800000u : uint(key >> 32);
 }

@@ -11,8 +11,8 @@ layout(local_size_x = 128) in;
 
 void main() {
   RasterParams p = pc.params;
-  uint index = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u +
-               gl_LocalInvocationID.x;
+  uint index =
+      (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
   bool in_range = index < p.count;
   vec4 sphere = in_range ? Spheres(p.spheres).s[index] : vec4(0.0);
   bool valid = in_range && finite(sphere.x) && finite(sphere.y) && finite(sphere.z) &&

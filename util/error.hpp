@@ -25,11 +25,11 @@ class UsageError : public Error {
 
 // Throws ErrorType with a message streamed from the remaining arguments when cond is false:
 //   VKI_REQUIRE(n > 0, UsageError, "--size: width must be positive, got " << n);
-#define VKI_REQUIRE(cond, ErrorType, ...)   \
-  do {                                      \
-    if (!(cond)) {                          \
-      std::ostringstream vki_message_;      \
-      vki_message_ << __VA_ARGS__;          \
-      throw ErrorType(vki_message_.str());  \
-    }                                       \
+#define VKI_REQUIRE(cond, ErrorType, ...)  \
+  do {                                     \
+    if (!(cond)) {                         \
+      std::ostringstream vki_message_;     \
+      vki_message_ << __VA_ARGS__;         \
+      throw ErrorType(vki_message_.str()); \
+    }                                      \
   } while (0)

@@ -60,12 +60,13 @@ Buffer::Buffer(Context& context, VkDeviceSize size, MemoryIntent intent)
                            << info.max_memory_allocation_size << " bytes)");
   bool exportable = intent == MemoryIntent::Exportable;
   VKI_REQUIRE(!exportable || info.external_memory_fd, Error,
-              "exportable memory needs VK_KHR_external_memory_fd, which " << info.name
-                                                                          << " lacks");
+              "exportable memory needs VK_KHR_external_memory_fd, which " << info.name << " lacks");
   try {
-    auto external = make<VkExternalMemoryBufferCreateInfo>(VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO);
+    auto external = make<VkExternalMemoryBufferCreateInfo>(
+        VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO);
     external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_OPAQUE_FD_BIT;
-    auto create = make<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, exportable ? &external : nullptr);
+    auto create = make<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO,
+                                           exportable ? &external : nullptr);
     create.size = std::max<VkDeviceSize>(size, 16);  // Vulkan forbids empty buffers
     create.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                    VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
@@ -78,9 +79,11 @@ Buffer::Buffer(Context& context, VkDeviceSize size, MemoryIntent intent)
     int type = choose_type(context.memory_properties(), requirements.memoryTypeBits, intent);
     VKI_REQUIRE(type >= 0, Error, "no memory type fits a buffer of " << size << " bytes");
 
-    auto export_info = make<VkExportMemoryAllocateInfo>(VK_STRUCTURE_TYPE_EXPORT_MEMORY_ALLOCATE_INFO);
+    auto export_info =
+        make<VkExportMemoryAllocateInfo>(VK_STRUCTURE_TYPE_EXPORT_MEMORY_ALLOCATE_INFO);
     export_info.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_OPAQUE_FD_BIT;
-    auto flags = make<VkMemoryAllocateFlagsInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO, exportable ? &export_info : nullptr);
+    auto flags = make<VkMemoryAllocateFlagsInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO,
+                                                 exportable ? &export_info : nullptr);
     flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
     auto allocate = make<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, &flags);
     allocate.allocationSize = requirements.size;
@@ -135,9 +138,9 @@ void Buffer::release() {
 }
 
 void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
-  VKI_REQUIRE(offset + bytes.size() <= size_, Error,
-              "upload of " << bytes.size() << " bytes at " << offset << " overruns a buffer of "
-                           << size_);
+  VKI_REQUIRE(
+      offset + bytes.size() <= size_, Error,
+      "upload of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
     std::memcpy(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
@@ -156,9 +159,9 @@ void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
 }
 
 void Buffer::read(std::span<std::byte> bytes, VkDeviceSize offset) const {
-  VKI_REQUIRE(offset + bytes.size() <= size_, Error,
-              "read of " << bytes.size() << " bytes at " << offset << " overruns a buffer of "
-                         << size_);
+  VKI_REQUIRE(
+      offset + bytes.size() <= size_, Error,
+      "read of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
     std::memcpy(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());

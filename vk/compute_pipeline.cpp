@@ -19,10 +19,12 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spi
     check(vkCreateShaderModule(device, &module_info, nullptr, &module), "vkCreateShaderModule");
 
     VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
-    auto layout_info = make<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+    auto layout_info =
+        make<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
     layout_info.pushConstantRangeCount = push_constant_bytes ? 1 : 0;
     layout_info.pPushConstantRanges = &range;
-    check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout_), "vkCreatePipelineLayout");
+    check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout_),
+          "vkCreatePipelineLayout");
 
     auto info = make<VkComputePipelineCreateInfo>(VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO);
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;

@@ -36,8 +36,8 @@ VkInstance create_instance(bool validation) {
   std::vector<const char*> layers, extensions;
   if (validation) {
     VKI_REQUIRE(layer_available(kValidationLayer), Error,
-                "validation requested but " << kValidationLayer
-                                            << " is not installed (Debian: vulkan-validationlayers)");
+                "validation requested but "
+                    << kValidationLayer << " is not installed (Debian: vulkan-validationlayers)");
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
@@ -90,7 +90,8 @@ Context::Context(const ContextOptions& options) {
   instance_ = create_instance(validation);
   try {
     if (validation) {
-      auto info = make<VkDebugUtilsMessengerCreateInfoEXT>(VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT);
+      auto info = make<VkDebugUtilsMessengerCreateInfoEXT>(
+          VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT);
       info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                              VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
       info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -130,12 +131,14 @@ Context::Context(const ContextOptions& options) {
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
 
-    auto f12 = make<VkPhysicalDeviceVulkan12Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+    auto f12 = make<VkPhysicalDeviceVulkan12Features>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
     f12.shaderBufferInt64Atomics = VK_TRUE;
     f12.timelineSemaphore = VK_TRUE;
     f12.bufferDeviceAddress = VK_TRUE;
     f12.scalarBlockLayout = VK_TRUE;
-    auto features = make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
+    auto features =
+        make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     features.features.shaderInt64 = VK_TRUE;
 
     std::vector<const char*> extensions;
@@ -158,7 +161,8 @@ Context::Context(const ContextOptions& options) {
 
     auto type_info = make<VkSemaphoreTypeCreateInfo>(VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO);
     type_info.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
-    auto semaphore_info = make<VkSemaphoreCreateInfo>(VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type_info);
+    auto semaphore_info =
+        make<VkSemaphoreCreateInfo>(VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type_info);
     check(vkCreateSemaphore(device_, &semaphore_info, nullptr, &submit_timeline_),
           "vkCreateSemaphore");
   } catch (...) {
@@ -196,7 +200,9 @@ void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record
   alloc.commandBufferCount = 1;
   VkCommandBuffer cb = VK_NULL_HANDLE;
   check(vkAllocateCommandBuffers(device_, &alloc, &cb), "vkAllocateCommandBuffers");
-  auto free_buffer = [&](VkCommandBuffer*) { vkFreeCommandBuffers(device_, command_pool_, 1, &cb); };
+  auto free_buffer = [&](VkCommandBuffer*) {
+    vkFreeCommandBuffers(device_, command_pool_, 1, &cb);
+  };
   std::unique_ptr<VkCommandBuffer, decltype(free_buffer)> guard(&cb, free_buffer);
 
   auto begin = make<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
@@ -206,7 +212,8 @@ void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record
   check(vkEndCommandBuffer(cb), "vkEndCommandBuffer");
 
   uint64_t signal = ++submit_value_;
-  auto timeline = make<VkTimelineSemaphoreSubmitInfo>(VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO);
+  auto timeline =
+      make<VkTimelineSemaphoreSubmitInfo>(VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO);
   timeline.signalSemaphoreValueCount = 1;
   timeline.pSignalSemaphoreValues = &signal;
   auto submit = make<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO, &timeline);

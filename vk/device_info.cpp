@@ -13,7 +13,8 @@ std::vector<std::string> missing_required_features(const DeviceInfo& d) {
   if (d.api_version < VK_API_VERSION_1_2) missing.push_back("Vulkan 1.2");
   if (!d.has_compute_queue) missing.push_back("a compute queue");
   if (!d.shader_int64) missing.push_back("shaderInt64");
-  if (!d.buffer_int64_atomics) missing.push_back("shaderBufferInt64Atomics (64-bit buffer atomics)");
+  if (!d.buffer_int64_atomics)
+    missing.push_back("shaderBufferInt64Atomics (64-bit buffer atomics)");
   if (!d.timeline_semaphore) missing.push_back("timelineSemaphore");
   if (!d.buffer_device_address) missing.push_back("bufferDeviceAddress");
   if (!d.scalar_block_layout) missing.push_back("scalarBlockLayout");
@@ -61,11 +62,14 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   DeviceInfo d;
   d.index = index;
 
-  auto driver = make<VkPhysicalDeviceDriverProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES);
-  auto id = make<VkPhysicalDeviceIDProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES, &driver);
+  auto driver =
+      make<VkPhysicalDeviceDriverProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES);
+  auto id =
+      make<VkPhysicalDeviceIDProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES, &driver);
   auto maintenance3 = make<VkPhysicalDeviceMaintenance3Properties>(
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &id);
-  auto props = make<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &maintenance3);
+  auto props = make<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
+                                                 &maintenance3);
   vkGetPhysicalDeviceProperties2(physical, &props);
   const VkPhysicalDeviceLimits& limits = props.properties.limits;
   d.name = props.properties.deviceName;
@@ -76,7 +80,8 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   std::memcpy(d.uuid.data(), id.deviceUUID, VK_UUID_SIZE);
   d.max_storage_buffer_range = limits.maxStorageBufferRange;
   d.max_memory_allocation_size = maintenance3.maxMemoryAllocationSize;
-  for (int i = 0; i < 3; ++i) d.max_compute_work_group_count[i] = limits.maxComputeWorkGroupCount[i];
+  for (int i = 0; i < 3; ++i)
+    d.max_compute_work_group_count[i] = limits.maxComputeWorkGroupCount[i];
   d.max_compute_work_group_invocations = limits.maxComputeWorkGroupInvocations;
   d.max_push_constants_size = limits.maxPushConstantsSize;
   d.timestamp_period_ns = limits.timestampPeriod;
@@ -90,7 +95,8 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   vkGetPhysicalDeviceMemoryProperties(physical, &memory);
   for (uint32_t h = 0; h < memory.memoryHeapCount; ++h)
     if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
-      d.device_local_heap_bytes = std::max<uint64_t>(d.device_local_heap_bytes, memory.memoryHeaps[h].size);
+      d.device_local_heap_bytes =
+          std::max<uint64_t>(d.device_local_heap_bytes, memory.memoryHeaps[h].size);
 
   uint32_t family_count = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(physical, &family_count, nullptr);
@@ -105,8 +111,10 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   }
 
   if (d.api_version >= VK_API_VERSION_1_2) {
-    auto f12 = make<VkPhysicalDeviceVulkan12Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
-    auto features = make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
+    auto f12 = make<VkPhysicalDeviceVulkan12Features>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+    auto features =
+        make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     vkGetPhysicalDeviceFeatures2(physical, &features);
     d.shader_int64 = features.features.shaderInt64;
     d.buffer_int64_atomics = f12.shaderBufferInt64Atomics;

@@ -13,23 +13,15 @@
 #include "raster_params.glsl"
 #include "shading.glsl"
 
-layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Spheres {
-  vec4 s[];
-};
-layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars {
-  float v[];
-};
-layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys {
-  uint64_t k[];
-};
+layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Spheres { vec4 s[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars { float v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
   uint count;
   uint index[];
 };
 
-layout(push_constant, scalar) uniform Push {
-  RasterParams params;
-}
+layout(push_constant, scalar) uniform Push { RasterParams params; }
 pc;
 
 bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }

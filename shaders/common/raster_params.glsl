@@ -23,10 +23,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint width;
   vec3 forward;
   uint height;
-  uint count;           // particles
-  uint payload;         // kPayloadColor or kPayloadId
-  uint shading;         // kShading*
-  uint color_by;        // kColor*
+  uint count;     // particles
+  uint payload;   // kPayloadColor or kPayloadId
+  uint shading;   // kShading*
+  uint color_by;  // kColor*
   uint uniform_rgba;
   float scalar_min;
   float scalar_inv_range;

@@ -31,18 +31,17 @@ VKI_FN vec3 viridis(float t) {
 // A well-spread categorical colour per particle index: hue by the golden ratio.
 VKI_FN vec3 id_color(uint index) {
   float h = fract(float(index % 100000u) * 0.6180339887f);
-  vec3 k = clamp(abs(fract(vec3(h, h + 2.0f / 3.0f, h + 1.0f / 3.0f)) * 6.0f - 3.0f) - 1.0f,
-                 0.0f, 1.0f);
+  vec3 k =
+      clamp(abs(fract(vec3(h, h + 2.0f / 3.0f, h + 1.0f / 3.0f)) * 6.0f - 3.0f) - 1.0f, 0.0f, 1.0f);
   return mix(vec3(1.0f), k, 0.7f) * 0.95f;
 }
 
 VKI_FN vec3 unpack_rgb(uint rgba) {
-  return vec3(float(rgba & 255u), float((rgba >> 8u) & 255u), float((rgba >> 16u) & 255u)) /
-         255.0f;
+  return vec3(float(rgba & 255u), float((rgba >> 8u) & 255u), float((rgba >> 16u) & 255u)) / 255.0f;
 }
 
-VKI_FN vec3 base_color(uint color_by, uint uniform_rgba, uint index, float scalar,
-                       float scalar_min, float scalar_inv_range) {
+VKI_FN vec3 base_color(uint color_by, uint uniform_rgba, uint index, float scalar, float scalar_min,
+                       float scalar_inv_range) {
   if (color_by == kColorId) return id_color(index);
   if (color_by == kColorScalar) {
     float t = (scalar - scalar_min) * scalar_inv_range;

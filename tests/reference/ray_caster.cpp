@@ -1,9 +1,8 @@
 #include "tests/reference/ray_caster.hpp"
 
 #include <cmath>
-#include <limits>
-
 #include <glm/geometric.hpp>
+#include <limits>
 
 #include "shaders/common/shading.glsl"
 
@@ -38,10 +37,10 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
     glm::dvec3 rel = glm::dvec3(s.x, s.y, s.z) - request.camera.eye;
     bool valid = std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
                  std::isfinite(s.radius) && s.radius > 0;
-    spheres.push_back({{glm::dot(rel, basis.right), glm::dot(rel, basis.up),
-                        glm::dot(rel, basis.forward)},
-                       s.radius,
-                       valid});
+    spheres.push_back(
+        {{glm::dot(rel, basis.right), glm::dot(rel, basis.up), glm::dot(rel, basis.forward)},
+         s.radius,
+         valid});
   }
   auto [lo, hi] = scalar_range(request.style, particles);
   const RenderStyle& style = request.style;
@@ -70,12 +69,12 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
       if (image.ids[p] < 0) continue;
       size_t k = static_cast<size_t>(image.ids[p]);
       float scalar = particles.has_scalar() ? static_cast<float>(particles.scalar[k]) : 0.0f;
-      glm::vec3 base = glsl::base_color(
-          static_cast<uint32_t>(style.color_by), style.uniform_rgba, static_cast<uint32_t>(k),
-          scalar, static_cast<float>(lo), hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.0f);
+      glm::vec3 base = glsl::base_color(static_cast<uint32_t>(style.color_by), style.uniform_rgba,
+                                        static_cast<uint32_t>(k), scalar, static_cast<float>(lo),
+                                        hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.0f);
       glm::dvec3 normal = glm::normalize(image.depth[p] * d - spheres[k].c);
-      image.rgba[p] = glsl::pack_rgba8(glsl::shade(static_cast<uint32_t>(style.shading), base,
-                                                   glm::vec3(normal), glm::vec3(d)));
+      image.rgba[p] = glsl::pack_rgba8(
+          glsl::shade(static_cast<uint32_t>(style.shading), base, glm::vec3(normal), glm::vec3(d)));
     }
   }
   return image;

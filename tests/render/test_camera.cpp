@@ -127,8 +127,8 @@ TEST(Camera, PointAtImageCenterProjectsToCenterAndTopRowIsUp) {
   glm::dvec2 center = project(c, 101, 51, {0, 0, 0});
   EXPECT_NEAR(center.x, 50.5, 1e-12);
   EXPECT_NEAR(center.y, 25.5, 1e-12);
-  EXPECT_LT(project(c, 101, 51, {0, 0, 1}).y, 25.5);   // +up is towards row 0
-  EXPECT_GT(project(c, 101, 51, {1, 0, 0}).x, 50.5);   // +right is towards higher columns
+  EXPECT_LT(project(c, 101, 51, {0, 0, 1}).y, 25.5);  // +up is towards row 0
+  EXPECT_GT(project(c, 101, 51, {1, 0, 0}).x, 50.5);  // +right is towards higher columns
 }
 
 TEST(Camera, BoundsIgnoreInvalidParticles) {

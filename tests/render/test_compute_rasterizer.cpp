@@ -44,10 +44,10 @@ Frame expect_matches_reference(const Scene& s, RasterOptions options = {}) {
             c.rgb_max_abs_error <= 2;
   EXPECT_LT(c.id_mismatch_fraction, 1e-3) << s.name;
   EXPECT_LT(c.max_relative_depth_error, 1e-5) << s.name;
-  EXPECT_LE(c.rgb_max_abs_error, 2) << s.name << " (shading formulas are shared; only float "
-                                                 "rounding may differ)";
-  if (!ok)
-    ADD_FAILURE() << "images written to " << write_failure_images(s.name, frame, reference);
+  EXPECT_LE(c.rgb_max_abs_error, 2) << s.name
+                                    << " (shading formulas are shared; only float "
+                                       "rounding may differ)";
+  if (!ok) ADD_FAILURE() << "images written to " << write_failure_images(s.name, frame, reference);
   return frame;
 }
 

@@ -11,7 +11,7 @@
 namespace vki::test {
 
 struct Comparison {
-  double id_mismatch_fraction = 0;  // pixels whose visible particle (or background) differs
+  double id_mismatch_fraction = 0;      // pixels whose visible particle (or background) differs
   double max_relative_depth_error = 0;  // over pixels whose IDs agree
   double rgb_max_abs_error = 0;         // over pixels whose IDs agree, 0..255
   size_t pixels = 0;

@@ -26,8 +26,8 @@ TEST_F(VkCore, ContextHasRequiredFeaturesAndValidation) {
 TEST_F(VkCore, BufferRoundTripsForEveryIntent) {
   std::vector<uint32_t> data(100000);
   std::iota(data.begin(), data.end(), 7u);
-  for (vk::MemoryIntent intent : {vk::MemoryIntent::DeviceLocal, vk::MemoryIntent::Upload,
-                                  vk::MemoryIntent::Readback}) {
+  for (vk::MemoryIntent intent :
+       {vk::MemoryIntent::DeviceLocal, vk::MemoryIntent::Upload, vk::MemoryIntent::Readback}) {
     vk::Buffer buffer(context(), data.size() * 4 + 64, intent);
     buffer.upload(std::as_bytes(std::span(data)), 64);
     std::vector<uint32_t> back(data.size());
@@ -91,8 +91,8 @@ TEST_F(VkCore, TimelineSemaphoreHostSignalAndWait) {
 TEST_F(VkCore, TimelineSemaphoreSignalledByTheGpu) {
   vk::TimelineSemaphore timeline(context(), 0);
   uint64_t value = 5;
-  auto timeline_info = vk::make<VkTimelineSemaphoreSubmitInfo>(
-      VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO);
+  auto timeline_info =
+      vk::make<VkTimelineSemaphoreSubmitInfo>(VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO);
   timeline_info.signalSemaphoreValueCount = 1;
   timeline_info.pSignalSemaphoreValues = &value;
   auto submit = vk::make<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO, &timeline_info);

@@ -1,0 +1,88 @@
+// Render benchmark: times the compute rasterizer on one scene, repeated, and prints the median of
+// each stage with the device named. Speed goals live here, never in tests.
+//   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "io/particle_source.hpp"
+#include "render/compute_rasterizer.hpp"
+#include "util/error.hpp"
+#include "util/parse.hpp"
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Times the compute rasterizer on one scene and prints median stage times"};
+  std::string spec = "random:1000000", size = "1024x1024", device = "auto";
+  int repeat = 20;
+  uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
+  app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
+  app.add_option("--size", size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--repeat", repeat, "Timed frames (after one warm-up)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
+  app.add_option("--large-threshold", large_threshold, "Footprint pixels before the large pass")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    vki::Particles particles = vki::load_particles(spec);
+    vki::Extent extent = vki::parse_extent(size, "--size");
+    vki::FrameRequest request;
+    request.width = extent.width;
+    request.height = extent.height;
+    request.camera =
+        vki::fit_view(vki::View::Iso, vki::particle_bounds(particles), extent.width, extent.height);
+    request.style.color_by = vki::ColorBy::Scalar;
+    vki::vk::Context context(vki::vk::ContextOptions{device});
+    vki::RasterOptions options;
+    options.large_threshold = large_threshold;
+    vki::ComputeRasterizer rasterizer(context, options);
+    rasterizer.render(particles, request);  // warm-up: pipelines, allocations
+    std::vector<double> upload, render, resolve, readback, total;
+    vki::FrameCounts counts;
+    for (int i = 0; i < repeat; ++i) {
+      vki::Frame f = rasterizer.render(particles, request);
+      upload.push_back(f.timings.upload_ms);
+      render.push_back(f.timings.render_ms.value_or(0));
+      resolve.push_back(f.timings.resolve_ms.value_or(0));
+      readback.push_back(f.timings.readback_ms);
+      total.push_back(f.timings.total_ms);
+      counts = f.counts;
+    }
+    nlohmann::json out = {
+        {"device", context.info().name},
+        {"particles", spec},
+        {"size", size},
+        {"repeat", repeat},
+        {"large_threshold", large_threshold},
+        {"in_view", counts.in_view()},
+        {"large_footprint", counts.large},
+        {"median_ms",
+         {{"upload", median(upload)},
+          {"render", median(render)},
+          {"resolve", median(resolve)},
+          {"readback", median(readback)},
+          {"total", median(total)}}},
+    };
+    std::printf("%s\n", out.dump().c_str());
+  } catch (const vki::UsageError& e) {
+    std::fprintf(stderr, "bench_render: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_render: failed: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
