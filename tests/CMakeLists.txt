@@ -33,6 +33,4 @@ foreach(suite vk_core compute_rasterizer)
 endforeach()
 
 add_subdirectory(io)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  add_subdirectory(cli)
-endif()
+add_subdirectory(cli)

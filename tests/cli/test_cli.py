@@ -5,7 +5,7 @@ Usage: test_cli.py [PATH_TO_VKINSITU] [unittest options]
        (or set VKINSITU_BIN instead of passing the path)
 
 Every test runs the binary in a fresh temporary directory with VKINSITU_VALIDATION=1 (the Khronos
-validation layer is on and the tool fails if it reports anything) and VKINSITU_DEVICE=cpu.
+validation layer is on and the tool fails if it reports anything) and VKINSITU_DEVICE=cpu unless the caller set it.
 
 Contract checked for every bad input: exit status 2, a message on stderr naming the flag or file
 and the problem, and no output file left behind (neither --out, --depth-out, --id-out nor any
@@ -149,7 +149,7 @@ class CliTestCase(unittest.TestCase):
         self.inputs = tree(self.dir)
         self.env = dict(os.environ)
         self.env["VKINSITU_VALIDATION"] = "1"
-        self.env["VKINSITU_DEVICE"] = "cpu"
+        self.env.setdefault("VKINSITU_DEVICE", "cpu")  # a GPU host sets gpu
 
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
