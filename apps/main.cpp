@@ -5,6 +5,7 @@
 
 #include "apps/commands.hpp"
 #include "util/error.hpp"
+#include "util/exit_status.hpp"
 
 namespace {
 
@@ -49,18 +50,12 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
-  try {
+  return vki::run_reporting_errors("vkinsitu", [&] {
     for (auto& [command, run] : commands) {
       if (!command->parsed()) continue;
       require_values(*command);
       return run();
     }
-  } catch (const vki::UsageError& e) {
-    std::fprintf(stderr, "vkinsitu: error: %s\n", e.what());
     return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vkinsitu: failed: %s\n", e.what());
-    return 1;
-  }
-  return 2;
+  });
 }

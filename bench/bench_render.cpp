@@ -9,7 +9,7 @@
 
 #include "io/particle_source.hpp"
 #include "render/compute_rasterizer.hpp"
-#include "util/error.hpp"
+#include "util/exit_status.hpp"
 #include "util/parse.hpp"
 
 namespace {
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--large-threshold", large_threshold, "Footprint pixels before the large pass")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  try {
+  return vki::run_reporting_errors("bench_render", [&] {
     vki::Particles particles = vki::load_particles(spec);
     vki::Extent extent = vki::parse_extent(size, "--size");
     vki::FrameRequest request;
@@ -77,12 +77,6 @@ int main(int argc, char** argv) {
           {"total", median(total)}}},
     };
     std::printf("%s\n", out.dump().c_str());
-  } catch (const vki::UsageError& e) {
-    std::fprintf(stderr, "bench_render: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_render: failed: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -2,8 +2,8 @@
 # The README's test command: builds and runs every test. Three passes:
 #   1. format: clang-format finds nothing to change in the tracked C++ and GLSL;
 #   2. release build, all tests (Vulkan ones on lavapipe with the validation layer on);
-#   3. ASan+UBSan build of the CPU tests (label "vulkan" excluded: the sanitizers would
-#      instrument only our side of the driver, and lavapipe's own allocations trip LeakSanitizer).
+#   3. ASan+UBSan build, all tests again (our host code around lavapipe included) except the CLI
+#      test, which caps the address space to provoke out-of-memory and so cannot host ASan.
 # GPU-only tests report themselves as skipped where no GPU is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,8 +17,8 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 600
 
-echo "== sanitizer build (ASan+UBSan), CPU tests"
+echo "== sanitizer build (ASan+UBSan)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVKINSITU_SANITIZE=ON \
   -DVKINSITU_CUDA=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 -LE vulkan
+ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 -E '^cli$'

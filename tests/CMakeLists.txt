@@ -10,8 +10,6 @@ add_library(vkinsitu_test_support STATIC
 target_link_libraries(vkinsitu_test_support PUBLIC vkinsitu_render GTest::gtest)
 target_include_directories(vkinsitu_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 
-set(VKINSITU_TEST_ENV "VKINSITU_VALIDATION=1;VKINSITU_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test_output")
-
 add_executable(test_device_select vk/test_device_select.cpp)
 target_link_libraries(test_device_select PRIVATE vkinsitu_vk GTest::gtest_main)
 gtest_discover_tests(test_device_select)
@@ -20,17 +18,17 @@ add_executable(test_camera render/test_camera.cpp)
 target_link_libraries(test_camera PRIVATE vkinsitu_render GTest::gtest_main)
 gtest_discover_tests(test_camera)
 
-foreach(suite vk_core compute_rasterizer)
-  if(suite STREQUAL vk_core)
-    set(_src vk/test_vk_core.cpp)
-  else()
-    set(_src render/test_compute_rasterizer.cpp)
-  endif()
-  add_executable(test_${suite} ${_src})
-  target_link_libraries(test_${suite} PRIVATE vkinsitu_test_support GTest::gtest_main)
-  gtest_discover_tests(test_${suite} PROPERTIES ENVIRONMENT "${VKINSITU_TEST_ENV}" LABELS vulkan
-                       DISCOVERY_TIMEOUT 60)
-endforeach()
+# A test that runs on the Vulkan device: labelled "vulkan", validation layer on. Failure images go
+# to test_output/ in the working directory (build/tests).
+function(vkinsitu_vulkan_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE vkinsitu_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT VKINSITU_VALIDATION=1 LABELS vulkan)
+endfunction()
+
+vkinsitu_vulkan_test(test_vk_core vk/test_vk_core.cpp)
+vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
 
 add_subdirectory(io)
 add_subdirectory(cli)

@@ -84,6 +84,7 @@ TEST_F(ComputeRasterizerTest, CloseCameraWithSpheresAroundTheEye) {
 TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {
   Particles p = lattice_particles(6, 5, 4);
   p.spheres.push_back({0.5, 0.5, 0.5, 0.3});  // one big sphere among small ones
+  p.scalar.push_back(0.5);
   Scene s{"lattice_paths", p, request_for(p, 101, 77, View::Iso)};
   s.request.style.shading = Shading::Lambert;
   uint64_t large_counts[3], i = 0;
