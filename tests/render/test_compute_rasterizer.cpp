@@ -122,6 +122,7 @@ TEST_F(ComputeRasterizerTest, InvalidParticlesAreSkippedAndCounted) {
   dirty.spheres.push_back({0.5, 0.5, 0.5, 0.0});
   dirty.spheres.push_back({0.5, 0.5, 0.5, -1.0});
   dirty.spheres.push_back({0.5, 0.5, 0.5, nan});
+  dirty.scalar.resize(dirty.spheres.size(), 0.5);
   Frame after = rasterizer.render(dirty, clean.request);
   EXPECT_EQ(after.counts.skipped, 5u);
   EXPECT_EQ(after.counts.input, 305u);
