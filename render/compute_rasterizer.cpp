@@ -60,9 +60,9 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
                                << " allows at most " << std::min<uint64_t>(limit, UINT32_MAX - 1)
                                << " particles (" << context_.info().max_memory_allocation_size
                                << " bytes)");
-  VKI_REQUIRE(!particles.has_scalar() || particles.scalar.size() == n, UsageError,
-              particles.source << ": " << particles.scalar.size() << " scalars for " << n
-                               << " particles");
+  VKI_REQUIRE(
+      !particles.has_scalar() || particles.scalar.size() == n, UsageError,
+      particles.source << ": " << particles.scalar.size() << " scalars for " << n << " particles");
   // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
   // distance from the eye, not of the distance from the origin.
   std::vector<float> spheres(4 * n);
