@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ struct Sphere {
 struct Particles {
   std::vector<Sphere> spheres;
   std::vector<double> scalar;  // empty, or one value per sphere
+  // Each sphere's index in the whole input when this is one rank's share; empty means the
+  // position in this set. ID images and ID colours use it, so they do not depend on the split.
+  std::vector<uint32_t> global_index;
   bool input_was_float32 = false;
   std::string source;  // the spec or path it came from, for messages
 

@@ -51,7 +51,21 @@ uint64_t ComputeRasterizer::max_pixels() const {
                             UINT32_MAX);
 }
 
-void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request) {
+void ComputeRasterizer::check_request(const FrameRequest& request) const {
+  const uint64_t pixels = uint64_t{request.width} * request.height;
+  VKI_REQUIRE(request.width >= 1 && request.height >= 1, UsageError,
+              "--size: width and height must be at least 1");
+  VKI_REQUIRE(pixels <= max_pixels(), UsageError,
+              "--size " << request.width << "x" << request.height << ": the key image needs "
+                        << pixels * 8 << " bytes; " << context_.info().name << " allows at most "
+                        << max_pixels() << " pixels per image ("
+                        << context_.info().max_memory_allocation_size << " bytes per buffer)");
+}
+
+void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request,
+                               Frame& frame) {
+  Clock::time_point start = Clock::now();
+  check_request(request);
   uint64_t n = particles.size();
   uint64_t limit = context_.info().max_memory_allocation_size / (4 * sizeof(float));
   VKI_REQUIRE(n < UINT32_MAX && n <= limit, UsageError,
@@ -63,6 +77,9 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
   VKI_REQUIRE(
       !particles.has_scalar() || particles.scalar.size() == n, UsageError,
       particles.source << ": " << particles.scalar.size() << " scalars for " << n << " particles");
+  VKI_REQUIRE(particles.global_index.empty() || particles.global_index.size() == n, UsageError,
+              particles.source << ": " << particles.global_index.size() << " global indices for "
+                               << n << " particles");
   // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
   // distance from the eye, not of the distance from the origin.
   std::vector<float> spheres(4 * n);
@@ -83,15 +100,19 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
             vk::MemoryIntent::DeviceLocal);
     scalars_.upload(bytes_of(scalars));
   }
+  has_ids_ = !particles.global_index.empty();
+  if (has_ids_) {
+    reserve(context_, ids_, n * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    ids_.upload(bytes_of(particles.global_index));
+  }
+  scalar_range_ = scalar_range(request.style, particles);
   particle_count_ = n;
-}
-
-void ComputeRasterizer::ensure_frame_buffers(uint64_t pixels, const FrameRequest& request) {
+  const uint64_t pixels = uint64_t{request.width} * request.height;
   reserve(context_, keys_, pixels * sizeof(uint64_t), vk::MemoryIntent::DeviceLocal);
-  if (request.want_rgba)
-    reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-  if (request.want_depth)
-    reserve(context_, depth_, pixels * sizeof(float), vk::MemoryIntent::DeviceLocal);
+  frame.width = request.width;
+  frame.height = request.height;
+  frame.counts.input = n;
+  frame.timings.upload_ms += ms_since(start);
 }
 
 void ComputeRasterizer::record_raster(VkCommandBuffer cb) {
@@ -107,33 +128,20 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb) {
   small_pass_.dispatch(cb, &params, grid.x, grid.y);
   vk::compute_to_compute_barrier(cb);
   large_pass_.dispatch(cb, &params, particle_count_ ? options_.large_groups : 0);
-  vk::compute_to_compute_barrier(cb);
+  vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                  VK_PIPELINE_STAGE_HOST_BIT,
+              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                  VK_ACCESS_HOST_READ_BIT);
 }
 
-Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& request) {
-  Clock::time_point start = Clock::now();
-  const uint64_t pixels = uint64_t{request.width} * request.height;
-  VKI_REQUIRE(request.width >= 1 && request.height >= 1, UsageError,
-              "--size: width and height must be at least 1");
-  VKI_REQUIRE(pixels <= max_pixels(), UsageError,
-              "--size " << request.width << "x" << request.height << ": the key image needs "
-                        << pixels * 8 << " bytes; " << context_.info().name << " allows at most "
-                        << max_pixels() << " pixels per image ("
-                        << context_.info().max_memory_allocation_size << " bytes per buffer)");
+void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
   const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
-
-  Frame frame;
-  frame.width = request.width;
-  frame.height = request.height;
-  Clock::time_point upload_start = Clock::now();
-  upload(particles, request);
-  ensure_frame_buffers(pixels, request);
-  frame.timings.upload_ms = ms_since(upload_start);
-
-  auto [scalar_lo, scalar_hi] = scalar_range(request.style, particles);
+  auto [scalar_lo, scalar_hi] = scalar_range_;
   glsl::RasterParams p{};
   p.spheres = spheres_.address();
-  p.scalars = request.style.color_by == ColorBy::Scalar ? scalars_.address() : 0;
+  p.scalars = request.style.color_by == ColorBy::Scalar && scalars_ ? scalars_.address() : 0;
+  p.ids = has_ids_ ? ids_.address() : 0;
   p.keys = keys_.address();
   p.large_list = large_list_.address();
   p.counters = counters_.address();
@@ -146,6 +154,7 @@ Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& 
   p.width = request.width;
   p.height = request.height;
   p.count = static_cast<uint32_t>(particle_count_);
+  p.payload = static_cast<uint32_t>(payload);
   p.shading = static_cast<uint32_t>(request.style.shading);
   p.color_by = static_cast<uint32_t>(request.style.color_by);
   p.uniform_rgba = request.style.uniform_rgba;
@@ -155,37 +164,46 @@ Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& 
   p.large_threshold = options_.large_threshold;
   p.index_offset = 0;
   p.large_groups = options_.large_groups;
+  std::memcpy(params_.mapped(), &p, sizeof p);
 
-  vk::Timestamps timestamps(context_, 3);
-  auto run_pass = [&](uint32_t payload, bool decode) {
-    p.payload = payload;
-    std::memcpy(params_.mapped(), &p, sizeof p);
-    context_.submit_and_wait([&](VkCommandBuffer cb) {
-      timestamps.reset(cb);
-      timestamps.write(cb, 0);
-      record_raster(cb);
-      timestamps.write(cb, 1);
-      if (decode) {
-        DecodePush push{keys_.address(), request.want_rgba ? rgba_.address() : 0,
-                        request.want_depth ? depth_.address() : 0, static_cast<uint32_t>(pixels),
-                        request.style.background_rgba};
-        vk::Grid grid = vk::grid_for((pixels + kDecodeGroup - 1) / kDecodeGroup,
-                                     context_.info().max_compute_work_group_count[0]);
-        decode_pass_.dispatch(cb, &push, grid.x, grid.y);
-        timestamps.write(cb, 2);
-      }
-      vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                  VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
-    });
-    if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
-    if (decode) frame.timings.resolve_ms = timestamps.elapsed_ms(1, 2);
-  };
-
-  if (request.want_rgba || request.want_depth) run_pass(glsl::kPayloadColor, true);
+  vk::Timestamps timestamps(context_, 2);
+  context_.submit_and_wait([&](VkCommandBuffer cb) {
+    timestamps.reset(cb);
+    timestamps.write(cb, 0);
+    record_raster(cb);
+    timestamps.write(cb, 1);
+  });
+  if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
   glsl::RasterCounters counters;
   std::memcpy(&counters, counters_.mapped(), sizeof counters);
-  Clock::time_point readback_start = Clock::now();
+  frame.counts.skipped = counters.skipped;
+  frame.counts.culled = counters.culled;
+  frame.counts.large = counters.large;
+}
+
+void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame) {
+  const uint64_t pixels = uint64_t{request.width} * request.height;
+  if (request.want_rgba)
+    reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+  if (request.want_depth)
+    reserve(context_, depth_, pixels * sizeof(float), vk::MemoryIntent::DeviceLocal);
+  DecodePush push{keys_.address(), request.want_rgba ? rgba_.address() : 0,
+                  request.want_depth ? depth_.address() : 0, static_cast<uint32_t>(pixels),
+                  request.style.background_rgba};
+  vk::Grid grid = vk::grid_for((pixels + kDecodeGroup - 1) / kDecodeGroup,
+                               context_.info().max_compute_work_group_count[0]);
+  vk::Timestamps timestamps(context_, 2);
+  context_.submit_and_wait([&](VkCommandBuffer cb) {
+    timestamps.reset(cb);
+    timestamps.write(cb, 0);
+    decode_pass_.dispatch(cb, &push, grid.x, grid.y);
+    timestamps.write(cb, 1);
+    vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+  });
+  frame.timings.resolve_ms = timestamps.elapsed_ms(0, 1);
+  Clock::time_point start = Clock::now();
   if (request.want_rgba) {
     frame.rgba.resize(pixels);
     rgba_.read(std::as_writable_bytes(std::span(frame.rgba)));
@@ -194,24 +212,32 @@ Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& 
     frame.depth.resize(pixels);
     depth_.read(std::as_writable_bytes(std::span(frame.depth)));
   }
-  frame.timings.readback_ms = ms_since(readback_start);
+  frame.timings.readback_ms += ms_since(start);
+}
 
-  if (request.want_ids) {
-    run_pass(glsl::kPayloadId, false);
-    std::memcpy(&counters, counters_.mapped(), sizeof counters);
-    readback_start = Clock::now();
-    std::vector<uint64_t> keys(pixels);
-    keys_.read(std::as_writable_bytes(std::span(keys)));
-    frame.ids.resize(pixels);
-    for (uint64_t i = 0; i < pixels; ++i)
-      frame.ids[i] = keys[i] == kBackgroundKey ? -1 : int64_t{key_payload(keys[i])};
-    frame.timings.readback_ms += ms_since(readback_start);
+void ComputeRasterizer::read_ids(Frame& frame) {
+  Clock::time_point start = Clock::now();
+  const uint64_t pixels = uint64_t{frame.width} * frame.height;
+  std::vector<uint64_t> keys(pixels);
+  keys_.read(std::as_writable_bytes(std::span(keys)));
+  frame.ids.resize(pixels);
+  for (uint64_t i = 0; i < pixels; ++i)
+    frame.ids[i] = keys[i] == kBackgroundKey ? -1 : int64_t{key_payload(keys[i])};
+  frame.timings.readback_ms += ms_since(start);
+}
+
+Frame ComputeRasterizer::render(const Particles& particles, const FrameRequest& request) {
+  Clock::time_point start = Clock::now();
+  Frame frame;
+  upload(particles, request, frame);
+  if (request.want_rgba || request.want_depth) {
+    render_keys(request, Payload::Color, frame);
+    resolve(request, frame);
   }
-
-  frame.counts.input = particle_count_;
-  frame.counts.skipped = counters.skipped;
-  frame.counts.culled = counters.culled;
-  frame.counts.large = counters.large;
+  if (request.want_ids) {
+    render_keys(request, Payload::Id, frame);
+    read_ids(frame);
+  }
   frame.timings.total_ms = ms_since(start);
   return frame;
 }

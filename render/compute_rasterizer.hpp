@@ -23,27 +23,39 @@ struct RasterOptions {
   uint32_t large_groups = 512;      // workgroups of the large pass
 };
 
+enum class Payload : uint32_t { Color = 0, Id = 1 };  // raster_params.glsl kPayload*
+
 class ComputeRasterizer {
  public:
   explicit ComputeRasterizer(vk::Context& context, RasterOptions options = {});
 
+  // Everything a request asks for: colour keys decoded to RGBA8/depth, then ID keys if wanted.
   Frame render(const Particles& particles, const FrameRequest& request);
+
+  // The steps render() is made of, for callers that composite keys between them (sort-last):
+  // upload the particles (rebased on the request's eye), render keys of one payload into
+  // key_buffer(), decode the colour keys there into the frame's RGBA8/depth, read ID keys.
+  void upload(const Particles& particles, const FrameRequest& request, Frame& frame);
+  void render_keys(const FrameRequest& request, Payload payload, Frame& frame);
+  void resolve(const FrameRequest& request, Frame& frame);
+  void read_ids(Frame& frame);
+  vk::Buffer& key_buffer() { return keys_; }
 
   // The largest width*height this device can render in one key buffer.
   uint64_t max_pixels() const;
 
  private:
-  void upload(const Particles& particles, const FrameRequest& request);
-  void ensure_frame_buffers(uint64_t pixels, const FrameRequest& request);
-  // Records the key clear and both raster passes, with the payload the params buffer names.
+  void check_request(const FrameRequest& request) const;
   void record_raster(VkCommandBuffer cb);
 
   vk::Context& context_;
   RasterOptions options_;
   vk::ComputePipeline small_pass_, large_pass_, decode_pass_;
-  vk::Buffer spheres_, scalars_, large_list_, counters_, params_;
+  vk::Buffer spheres_, scalars_, ids_, large_list_, counters_, params_;
   vk::Buffer keys_, rgba_, depth_;
   uint64_t particle_count_ = 0;
+  bool has_ids_ = false;
+  std::pair<double, double> scalar_range_{0, 1};
 };
 
 }  // namespace vki

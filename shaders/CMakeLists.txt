@@ -1,6 +1,6 @@
 # Compiles every pass in this folder to SPIR-V with glslang, validates it with spirv-val, and
 # embeds the words in the library (generated sources, never looked up at run time).
-set(VKINSITU_SHADERS rasterize_small rasterize_large decode)
+set(VKINSITU_SHADERS rasterize_small rasterize_large decode combine)
 
 file(GLOB _includes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.glsl)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)

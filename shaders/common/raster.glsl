@@ -15,6 +15,7 @@
 
 layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Spheres { vec4 s[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars { float v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
   uint count;
@@ -96,13 +97,13 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
   // Early depth test before shading: keys only decrease, so a stale read costs at most an
   // unneeded atomic, never a wrong pixel.
   if (depth > row.k[pixel]) return;
+  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : index + p.index_offset;
   uint payload;
   if (p.payload == kPayloadId) {
-    payload = index + p.index_offset;
+    payload = global;
   } else {
     float s = p.scalars != 0ul ? Scalars(p.scalars).v[index] : 0.0;
-    vec3 base = base_color(p.color_by, p.uniform_rgba, index + p.index_offset, s, p.scalar_min,
-                           p.scalar_inv_range);
+    vec3 base = base_color(p.color_by, p.uniform_rgba, global, s, p.scalar_min, p.scalar_inv_range);
     vec3 offset = t * d - c;
     float len = length(offset);
     vec3 normal = len > 0.0 ? offset / len : -d;

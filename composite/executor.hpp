@@ -1,0 +1,44 @@
+// The one executor: runs any schedule over any transport with any combine backend. Per round it
+// posts every receive, encodes and posts every send, then combines each message as it arrives.
+// A region that is all background travels as an empty message, which the receiver skips.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "composite/codec.hpp"
+#include "composite/key_image.hpp"
+#include "composite/schedule.hpp"
+#include "composite/transport.hpp"
+
+namespace vki::composite {
+
+struct CompositeOptions {
+  Strategy strategy = Strategy::Auto;
+  StrategyOptions strategy_options;
+  Codec codec = Codec::Exact;
+  bool gather = true;  // bring the final regions to `root`; false leaves them distributed
+  int root = 0;
+};
+
+struct RoundStats {
+  double ms = 0;
+  uint64_t bytes_sent = 0, bytes_received = 0;
+  uint64_t messages_sent = 0, empty_messages_sent = 0;
+  uint64_t pixels_combined = 0;
+};
+
+struct CompositeStats {
+  std::vector<RoundStats> rounds;  // the schedule's rounds, then the gather if any
+  double total_ms = 0;
+  Region final_region;  // what this rank owns after compositing (the whole image on root after a
+                        // gather)
+  uint64_t bytes_sent() const;
+  uint64_t bytes_received() const;
+};
+
+// Collective over `transport`: every rank calls it with its own image of the same size.
+CompositeStats run_composite(Transport& transport, KeyImage& image,
+                             const CompositeOptions& options);
+
+}  // namespace vki::composite

@@ -1,0 +1,56 @@
+// Where a rank's key image lives while it is composited, and how regions of it are read, min-
+// combined and overwritten: the combine backend. CpuKeyImage keeps the keys in host memory
+// (the reference, and GCC's CPU combine); VulkanKeyImage (vulkan_key_image.hpp) keeps them in the
+// device buffer they were rendered into, so only the regions a round sends are read back.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "composite/codec.hpp"
+#include "composite/schedule.hpp"
+
+namespace vki::composite {
+
+class KeyImage {
+ public:
+  virtual ~KeyImage() = default;
+  virtual uint32_t width() const = 0;
+  virtual uint32_t height() const = 0;
+  virtual const char* backend() const = 0;
+
+  // Copies the keys of `region` out (to be encoded and sent).
+  virtual void read(Region region, std::span<uint64_t> out) = 0;
+  // Decodes one received message into `region`: min-combined or overwritten (gather).
+  virtual void receive(Region region, std::span<const std::byte> message, const PixelCodec& codec,
+                       ReceiveMode mode) = 0;
+  // Applies the codec's lossy projection to the whole image (compact only).
+  virtual void quantize(const PixelCodec& codec) = 0;
+  // All finite depths, for the compact codec's agreed range.
+  virtual DepthRange depth_range() = 0;
+
+  uint64_t pixels(Region region) const { return uint64_t{region.rows()} * width(); }
+};
+
+class CpuKeyImage : public KeyImage {
+ public:
+  CpuKeyImage(uint32_t width, uint32_t height, std::vector<uint64_t> keys);
+  uint32_t width() const override { return width_; }
+  uint32_t height() const override { return height_; }
+  const char* backend() const override { return "cpu"; }
+  void read(Region region, std::span<uint64_t> out) override;
+  void receive(Region region, std::span<const std::byte> message, const PixelCodec& codec,
+               ReceiveMode mode) override;
+  void quantize(const PixelCodec& codec) override;
+  DepthRange depth_range() override;
+
+  const std::vector<uint64_t>& keys() const { return keys_; }
+
+ private:
+  std::span<uint64_t> span(Region region);
+  uint32_t width_, height_;
+  std::vector<uint64_t> keys_;
+};
+
+}  // namespace vki::composite
