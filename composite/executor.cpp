@@ -1,6 +1,8 @@
 #include "composite/executor.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 

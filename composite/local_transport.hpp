@@ -23,6 +23,7 @@ class LocalFabric {
 
  private:
   friend class LocalTransport;
+  friend void run_local_ranks(int ranks, const std::function<void(Transport&)>& body);
   using Key = std::tuple<int, int, int>;  // (from, to, tag)
   int ranks_;
   std::mutex mutex_;

@@ -19,7 +19,7 @@ VulkanKeyImage::VulkanKeyImage(vk::Context& context, vk::Buffer& keys, uint32_t 
       keys_(keys),
       width_(width),
       height_(height),
-      combine_(context, shaders::combine(), sizeof(CombinePush)) {
+      combine_(context.pipeline(shaders::combine(), sizeof(CombinePush))) {
   VKI_REQUIRE(
       keys.size() >= uint64_t{width} * height * 8, Error,
       "key buffer of " << keys.size() << " bytes is too small for " << width << "x" << height);

@@ -29,7 +29,7 @@ class VulkanKeyImage : public KeyImage {
   vk::Context& context_;
   vk::Buffer& keys_;
   uint32_t width_, height_;
-  vk::ComputePipeline combine_;
+  const vk::ComputePipeline& combine_;
   vk::Buffer incoming_;  // device copy of the last received region
   std::vector<uint64_t> scratch_;
 };

@@ -40,9 +40,9 @@ void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::Memor
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
     : context_(context),
       options_(options),
-      small_pass_(context, shaders::rasterize_small(), sizeof(uint64_t)),
-      large_pass_(context, shaders::rasterize_large(), sizeof(uint64_t)),
-      decode_pass_(context, shaders::decode(), sizeof(DecodePush)),
+      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t))),
+      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t))),
+      decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
       counters_(context, sizeof(glsl::RasterCounters), vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {}
 

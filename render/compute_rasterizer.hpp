@@ -50,7 +50,7 @@ class ComputeRasterizer {
 
   vk::Context& context_;
   RasterOptions options_;
-  vk::ComputePipeline small_pass_, large_pass_, decode_pass_;
+  const vk::ComputePipeline &small_pass_, &large_pass_, &decode_pass_;
   vk::Buffer spheres_, scalars_, ids_, large_list_, counters_, params_;
   vk::Buffer keys_, rgba_, depth_;
   uint64_t particle_count_ = 0;

@@ -31,4 +31,5 @@ vkinsitu_vulkan_test(test_vk_core vk/test_vk_core.cpp)
 vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
 
 add_subdirectory(io)
+add_subdirectory(composite)
 add_subdirectory(cli)

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "vk/check.hpp"
+#include "vk/compute_pipeline.hpp"
 #include "vk/device_select.hpp"
 
 namespace vki::vk {
@@ -173,9 +174,18 @@ Context::Context(const ContextOptions& options) {
 
 Context::~Context() { release(); }
 
+const ComputePipeline& Context::pipeline(std::span<const uint32_t> spirv,
+                                         uint32_t push_constant_bytes) {
+  std::lock_guard lock(pipelines_mutex_);
+  std::unique_ptr<ComputePipeline>& slot = pipelines_[spirv.data()];
+  if (!slot) slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes);
+  return *slot;
+}
+
 void Context::release() {
   if (device_) {
     vkDeviceWaitIdle(device_);
+    pipelines_.clear();
     if (submit_timeline_) vkDestroySemaphore(device_, submit_timeline_, nullptr);
     if (command_pool_) vkDestroyCommandPool(device_, command_pool_, nullptr);
     vkDestroyDevice(device_, nullptr);
@@ -194,6 +204,7 @@ void Context::release() {
 }
 
 void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record) {
+  std::lock_guard lock(submit_mutex_);
   auto alloc = make<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
   alloc.commandPool = command_pool_;
   alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;

@@ -10,12 +10,18 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "vk/device_info.hpp"
 
 namespace vki::vk {
+
+class ComputePipeline;
 
 struct ContextOptions {
   std::string device = "auto";  // see device_select.hpp; VKINSITU_DEVICE overrides "auto"
@@ -44,7 +50,12 @@ class Context {
   uint64_t validation_messages() const { return validation_messages_.load(); }
 
   // Records commands into a fresh command buffer, submits it, and waits for it to finish.
+  // Thread-safe: virtual ranks of the local transport share one context.
   void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+  // The compute pipeline of an embedded shader, created on first use and shared by every user
+  // of this context (pipeline creation compiles the shader: on lavapipe that costs milliseconds).
+  const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes);
 
  private:
   void release();
@@ -61,6 +72,9 @@ class Context {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   VkSemaphore submit_timeline_ = VK_NULL_HANDLE;
   uint64_t submit_value_ = 0;
+  std::mutex submit_mutex_;  // the command pool and queue need external synchronization
+  std::mutex pipelines_mutex_;
+  std::map<const uint32_t*, std::unique_ptr<ComputePipeline>> pipelines_;
   DeviceInfo info_;
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<uint64_t> validation_messages_{0};

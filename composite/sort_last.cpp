@@ -1,0 +1,126 @@
+#include "composite/sort_last.hpp"
+
+#include <chrono>
+#include <memory>
+#include <sstream>
+
+#include "composite/vulkan_key_image.hpp"
+#include "util/error.hpp"
+
+namespace vki::composite {
+namespace {
+
+std::string describe(const FrameRequest& r, const SortLastOptions& o) {
+  std::ostringstream s;
+  s << r.width << "x" << r.height << " strategy=" << strategy_name(o.composite.strategy)
+    << " radix=";
+  for (uint32_t k : o.composite.strategy_options.radix) s << k << ",";
+  s << " codec=" << codec_name(o.composite.codec) << " gather=" << o.composite.gather
+    << " backend=" << combine_backend_name(o.backend) << " rgba=" << r.want_rgba
+    << " depth=" << r.want_depth << " ids=" << r.want_ids;
+  return s.str();
+}
+
+// Runs `step` and agrees on its success with every rank, so that one rank's error becomes the
+// same clear error everywhere instead of a hang in the next exchange.
+template <class Step>
+void collectively(Transport& transport, const std::string& name, Step&& step) {
+  std::string error;
+  try {
+    step();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  agree(transport, name, error);
+}
+
+// Composites the keys now in the rasterizer's key buffer.
+CompositeStats composite_keys(Transport& transport, vk::Context& context,
+                              ComputeRasterizer& rasterizer, const FrameRequest& request,
+                              const SortLastOptions& options, const CompositeOptions& composite) {
+  if (options.backend == CombineBackend::Vulkan) {
+    VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height);
+    return run_composite(transport, image, composite);
+  }
+  const uint64_t pixels = uint64_t{request.width} * request.height;
+  std::vector<uint64_t> keys(pixels);
+  rasterizer.key_buffer().read(std::as_writable_bytes(std::span(keys)));
+  CpuKeyImage image(request.width, request.height, std::move(keys));
+  CompositeStats stats = run_composite(transport, image, composite);
+  rasterizer.key_buffer().upload(std::as_bytes(std::span(image.keys())));
+  return stats;
+}
+
+std::string encode_report(const RankReport& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << r.counts.input << ' ' << r.counts.skipped << ' ' << r.counts.culled << ' ' << r.counts.large
+    << ' ' << r.render_ms << ' ' << r.composite_ms << ' ' << r.bytes_sent << ' '
+    << r.bytes_received;
+  return s.str();
+}
+
+RankReport decode_report(const std::string& text) {
+  RankReport r;
+  std::istringstream s(text);
+  s >> r.counts.input >> r.counts.skipped >> r.counts.culled >> r.counts.large >> r.render_ms >>
+      r.composite_ms >> r.bytes_sent >> r.bytes_received;
+  VKI_REQUIRE(!s.fail(), Error, "malformed rank report '" << text << "'");
+  return r;
+}
+
+}  // namespace
+
+CombineBackend parse_combine_backend(const std::string& text) {
+  if (text == "cpu") return CombineBackend::Cpu;
+  if (text == "vulkan") return CombineBackend::Vulkan;
+  throw UsageError("--combine: expected cpu or vulkan, got '" + text + "'");
+}
+
+const char* combine_backend_name(CombineBackend backend) {
+  return backend == CombineBackend::Cpu ? "cpu" : "vulkan";
+}
+
+SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
+                               ComputeRasterizer& rasterizer, const Particles& share,
+                               const FrameRequest& request, const SortLastOptions& options) {
+  agree_same(transport, "the frame settings", describe(request, options));
+  SortLastFrame out;
+  Frame& frame = out.frame;
+  collectively(transport, "upload", [&] { rasterizer.upload(share, request, frame); });
+
+  const bool root = transport.rank() == options.composite.root;
+  const bool decode_here = !options.composite.gather || root;
+  if (request.want_rgba || request.want_depth) {
+    rasterizer.render_keys(request, Payload::Color, frame);
+    out.color = composite_keys(transport, context, rasterizer, request, options, options.composite);
+    if (decode_here) rasterizer.resolve(request, frame);
+  }
+  if (request.want_ids) {
+    CompositeOptions ids = options.composite;
+    if (ids.codec == Codec::Compact) ids.codec = Codec::Sparse;
+    rasterizer.render_keys(request, Payload::Id, frame);
+    out.ids = composite_keys(transport, context, rasterizer, request, options, ids);
+    if (decode_here) rasterizer.read_ids(frame);
+  }
+  out.final_region =
+      (request.want_rgba || request.want_depth) ? out.color.final_region : out.ids.final_region;
+
+  RankReport mine;
+  mine.counts = frame.counts;
+  mine.render_ms = frame.timings.render_ms.value_or(0);
+  mine.composite_ms = out.color.total_ms + out.ids.total_ms;
+  mine.bytes_sent = out.color.bytes_sent() + out.ids.bytes_sent();
+  mine.bytes_received = out.color.bytes_received() + out.ids.bytes_received();
+  for (const std::string& report : transport.all_gather(encode_report(mine))) {
+    out.ranks.push_back(decode_report(report));
+    const FrameCounts& c = out.ranks.back().counts;
+    out.totals.input += c.input;
+    out.totals.skipped += c.skipped;
+    out.totals.culled += c.culled;
+    out.totals.large += c.large;
+  }
+  return out;
+}
+
+}  // namespace vki::composite

@@ -1,0 +1,45 @@
+// One sort-last frame: every rank renders its own particles into keys, the ranks composite the
+// keys (executor.hpp), and the root decodes the result. The colour image and, when asked for,
+// the ID image are composited separately (an ID payload is a global particle index, which the
+// compact codec cannot carry: IDs travel sparse when compact is chosen).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "composite/executor.hpp"
+#include "composite/transport.hpp"
+#include "render/compute_rasterizer.hpp"
+
+namespace vki::composite {
+
+enum class CombineBackend { Cpu, Vulkan };
+CombineBackend parse_combine_backend(const std::string& text);
+const char* combine_backend_name(CombineBackend backend);
+
+struct SortLastOptions {
+  CompositeOptions composite;
+  CombineBackend backend = CombineBackend::Vulkan;
+};
+
+struct RankReport {  // what one rank did, for the root's statistics
+  FrameCounts counts;
+  double render_ms = 0, composite_ms = 0;
+  uint64_t bytes_sent = 0, bytes_received = 0;
+};
+
+struct SortLastFrame {
+  Frame frame;  // root (gather): the whole image; otherwise its final region's rows are valid
+  Region final_region;
+  CompositeStats color, ids;
+  std::vector<RankReport> ranks;  // every rank's report, in rank order (filled on every rank)
+  FrameCounts totals;             // counts summed over ranks
+};
+
+// Collective. `share` is this rank's particles (global_index set); every rank passes the same
+// request and options (checked: a disagreement is an error on every rank, before any exchange).
+SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
+                               ComputeRasterizer& rasterizer, const Particles& share,
+                               const FrameRequest& request, const SortLastOptions& options);
+
+}  // namespace vki::composite

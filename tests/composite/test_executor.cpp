@@ -1,0 +1,157 @@
+// The executor over the local transport with CPU key images: for every strategy, codec and rank
+// count, the composite of synthetic key images (with depth ties across ranks) equals the CPU
+// min-fold of all images, bit for bit (for compact: of the quantized images).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+#include <random>
+
+#include "composite/cpu_combine.hpp"
+#include "composite/executor.hpp"
+#include "composite/local_transport.hpp"
+#include "render/key.hpp"
+#include "util/error.hpp"
+
+namespace vki::composite {
+namespace {
+
+// Rank r's image: ~40% background, depths drawn from a small set so ranks tie often.
+std::vector<uint64_t> synthetic_image(int rank, uint32_t w, uint32_t h) {
+  std::mt19937_64 rng(1000 + rank);
+  std::vector<uint64_t> keys(uint64_t{w} * h, kBackgroundKey);
+  for (auto& k : keys) {
+    if (rng() % 10 < 4) continue;
+    float depth = 1.0f + static_cast<float>(rng() % 16) * 0.25f;
+    k = make_key(depth, 0xff000000u | static_cast<uint32_t>(rng() & 0xffffff));
+  }
+  return keys;
+}
+
+std::vector<uint64_t> expected_composite(int ranks, uint32_t w, uint32_t h, Codec codec) {
+  std::vector<std::vector<uint64_t>> images;
+  DepthRange range{INFINITY, -INFINITY};
+  for (int r = 0; r < ranks; ++r) {
+    images.push_back(synthetic_image(r, w, h));
+    DepthRange d = depth_range(images.back());
+    range.lo = std::min(range.lo, d.lo);
+    range.hi = std::max(range.hi, d.hi);
+  }
+  if (!(range.lo <= range.hi)) range = {0, 1};
+  PixelCodec pc(codec, range);
+  std::vector<uint64_t> result(uint64_t{w} * h, kBackgroundKey);
+  for (auto& image : images) {
+    pc.quantize(image);
+    combine_min(result, image);
+  }
+  return result;
+}
+
+struct Case {
+  Strategy strategy;
+  std::vector<uint32_t> radix;
+};
+
+TEST(Executor, EveryStrategyCodecAndRankCountGivesTheMinFold) {
+  const uint32_t w = 23, h = 17;
+  const std::vector<Case> cases = {{Strategy::DirectSend, {}},
+                                   {Strategy::BinaryTree, {}},
+                                   {Strategy::BinarySwap, {}},
+                                   {Strategy::RadixK, {}},
+                                   {Strategy::Auto, {}}};
+  for (int ranks : {1, 2, 3, 4, 5, 6, 7, 8, 12, 19}) {
+    for (Codec codec : {Codec::Exact, Codec::Sparse, Codec::Compact}) {
+      std::vector<uint64_t> expected = expected_composite(ranks, w, h, codec);
+      for (const Case& c : cases) {
+        std::vector<uint64_t> root_keys;
+        run_local_ranks(ranks, [&](Transport& t) {
+          CpuKeyImage image(w, h, synthetic_image(t.rank(), w, h));
+          CompositeOptions options;
+          options.strategy = c.strategy;
+          options.strategy_options.radix = c.radix;
+          options.codec = codec;
+          CompositeStats stats = run_composite(t, image, options);
+          if (t.rank() == 0) {
+            root_keys = image.keys();
+            EXPECT_EQ(stats.final_region, (Region{0, h}));
+          }
+        });
+        ASSERT_EQ(root_keys, expected)
+            << strategy_name(c.strategy) << " " << codec_name(codec) << " ranks=" << ranks;
+      }
+    }
+  }
+}
+
+TEST(Executor, WithoutGatherEachRankOwnsItsRegion) {
+  const uint32_t w = 9, h = 13;
+  for (int ranks : {2, 3, 8, 16}) {  // 16 ranks > 13 rows: some regions are empty
+    std::vector<uint64_t> expected = expected_composite(ranks, w, h, Codec::Exact);
+    std::vector<int> owners(h, 0);
+    std::mutex mutex;
+    run_local_ranks(ranks, [&](Transport& t) {
+      CpuKeyImage image(w, h, synthetic_image(t.rank(), w, h));
+      CompositeOptions options;
+      options.strategy = Strategy::BinarySwap;
+      options.gather = false;
+      CompositeStats stats = run_composite(t, image, options);
+      std::lock_guard lock(mutex);
+      for (uint32_t row = stats.final_region.row_begin; row < stats.final_region.row_end; ++row) {
+        owners[row]++;
+        for (uint32_t i = 0; i < w; ++i)
+          EXPECT_EQ(image.keys()[row * w + i], expected[row * w + i]) << "row " << row;
+      }
+    });
+    for (uint32_t row = 0; row < h; ++row) EXPECT_EQ(owners[row], 1) << "row " << row;
+  }
+}
+
+TEST(Executor, BackgroundRegionsTravelAsEmptyMessagesAndSparseSendsLess) {
+  const uint32_t w = 64, h = 64;
+  uint64_t exact_bytes = 0, sparse_bytes = 0, empty = 0;
+  for (Codec codec : {Codec::Exact, Codec::Sparse}) {
+    std::mutex mutex;
+    run_local_ranks(4, [&](Transport& t) {
+      // Rank r covers only rows [16r, 16r + 16): the other ranks' regions are background.
+      std::vector<uint64_t> keys(w * h, kBackgroundKey);
+      for (uint32_t p = 16 * t.rank() * w; p < (16 * t.rank() + 16) * w; p += 3)
+        keys[p] = make_key(2.0f, 0xff0000ffu);
+      CpuKeyImage image(w, h, std::move(keys));
+      CompositeOptions options;
+      options.strategy = Strategy::DirectSend;
+      options.codec = codec;
+      options.gather = false;
+      CompositeStats stats = run_composite(t, image, options);
+      std::lock_guard lock(mutex);
+      (codec == Codec::Exact ? exact_bytes : sparse_bytes) += stats.bytes_sent();
+      empty += stats.rounds[0].empty_messages_sent;
+    });
+  }
+  EXPECT_EQ(exact_bytes, 0u);  // with direct send every region sent is another rank's: empty
+  EXPECT_EQ(sparse_bytes, 0u);
+  EXPECT_EQ(empty, 2u * 4 * 3);
+}
+
+TEST(Executor, AgreementNamesTheFailingRank) {
+  try {
+    run_local_ranks(3, [&](Transport& t) {
+      agree(t, "reading input", t.rank() == 2 ? "no such file: data_2.npy" : "");
+    });
+    FAIL() << "expected an error";
+  } catch (const UsageError& e) {
+    std::string what = e.what();
+    EXPECT_NE(what.find("rank 2: no such file"), std::string::npos) << what;
+    EXPECT_NE(what.find("1 of 3 ranks"), std::string::npos) << what;
+  }
+  try {
+    run_local_ranks(2, [&](Transport& t) {
+      agree_same(t, "the image size", t.rank() == 0 ? "64x64" : "32x32");
+    });
+    FAIL() << "expected an error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 1: 32x32"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vki::composite
