@@ -21,19 +21,6 @@ std::string describe(const FrameRequest& r, const SortLastOptions& o) {
   return s.str();
 }
 
-// Runs `step` and agrees on its success with every rank, so that one rank's error becomes the
-// same clear error everywhere instead of a hang in the next exchange.
-template <class Step>
-void collectively(Transport& transport, const std::string& name, Step&& step) {
-  std::string error;
-  try {
-    step();
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  agree(transport, name, error);
-}
-
 // Composites the keys now in the rasterizer's key buffer.
 CompositeStats composite_keys(Transport& transport, vk::Context& context,
                               ComputeRasterizer& rasterizer, const FrameRequest& request,

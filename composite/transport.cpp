@@ -29,7 +29,7 @@ void agree_same(Transport& transport, const std::string& what, const std::string
   std::ostringstream ranks;
   for (size_t r = 0; r < all.size(); ++r)
     ranks << (r ? "; " : "") << "rank " << r << ": " << all[r];
-  throw UsageError("ranks disagree on " + what + " (" + ranks.str() + ")");
+  throw CollectiveError("ranks disagree on " + what + " (" + ranks.str() + ")");
 }
 
 }  // namespace vki::composite

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "util/error.hpp"
+
 namespace vki::composite {
 
 using Request = int64_t;  // transport-defined handle; kNoRequest once completed
@@ -40,13 +42,32 @@ class Transport {
   virtual std::vector<std::string> all_gather(const std::string& value) = 0;
 };
 
+// The error every rank throws after agreeing that a step failed somewhere: ranks that catch it
+// can end normally, since none of them is left waiting.
+class CollectiveError : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
 // Collective error agreement (DESIGN.md, "Errors are collective"): every rank reports whether
-// its step succeeded; if any failed, every rank throws the same UsageError naming the failing
+// its step succeeded; if any failed, every rank throws the same CollectiveError naming the failing
 // ranks and their messages. Call it before anything that would otherwise wait on a failed rank.
 void agree(Transport& transport, const std::string& step, const std::string& error_or_empty);
 
+// Runs `step` and agrees on its success with every rank (any exception counts as failure).
+template <class Step>
+void collectively(Transport& transport, const std::string& name, Step&& step) {
+  std::string error;
+  try {
+    step();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  agree(transport, name, error);
+}
+
 // Every rank must pass the same `description` (image size, strategy, codec, ...); otherwise every
-// rank throws a UsageError listing what each rank had.
+// rank throws a CollectiveError listing what each rank had.
 void agree_same(Transport& transport, const std::string& what, const std::string& description);
 
 }  // namespace vki::composite

@@ -1,6 +1,6 @@
 # Tests of composite/: schedules checked by a symbolic executor, with no messaging.
 include(GoogleTest)
-add_executable(test_schedules test_schedules.cpp)
+add_executable(test_schedules test_schedules.cpp schedule_simulator.cpp)
 target_link_libraries(test_schedules PRIVATE vkinsitu_composite GTest::gtest_main)
 gtest_discover_tests(test_schedules)
 

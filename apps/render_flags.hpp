@@ -1,0 +1,53 @@
+// The flags of `vkinsitu render` and what single-rank and sort-last runs share: vetting the
+// outputs before any work, turning flags into a FrameRequest, writing the outputs together, and
+// reporting (text summary or JSON).
+#pragma once
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "io/particles.hpp"
+#include "render/frame.hpp"
+#include "vk/device_info.hpp"
+
+namespace vki::apps {
+
+struct RenderFlags {
+  std::string particles, out, size = "1024x1024", camera, view, shading = "phong";
+  std::string color_by = "auto", scalar_column, scalar_range, background = "26,26,26";
+  std::string color = "230,150,60", depth_out, id_out, device = "auto";
+  // Sort-last, under an MPI launcher:
+  std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";
+  std::string combine = "vulkan";
+  bool json = false;
+};
+
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// load_particles, with running out of host memory reported as bad input naming the spec.
+Particles load_input(const std::string& spec, const std::string& scalar_column);
+
+// Throws UsageError unless every output path has the right extension, an existing directory,
+// and names a file distinct from the other outputs.
+void check_outputs(const RenderFlags& f);
+
+// `bounds` and `particles` are what the camera fit and `--color-by auto` look at: the whole
+// scene, also when this rank holds only a share of it.
+FrameRequest make_request(const RenderFlags& f, const Particles& particles, const Bounds& bounds);
+
+// Writes the requested outputs of `frame` (rows `row_begin` onwards, `frame.height` of them when
+// tile_rows is 0) to `out`, `depth_out`, `id_out`; all appear together or none does.
+double write_outputs(const std::string& out, const std::string& depth_out,
+                     const std::string& id_out, const Frame& frame, uint32_t row_begin = 0,
+                     uint32_t rows = 0);
+
+nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::DeviceInfo& device,
+                          double load_ms, double encode_ms, double total_ms);
+void print_summary(const RenderFlags& f, const Frame& frame, const vk::DeviceInfo& device,
+                   double load_ms, double encode_ms, double total_ms);
+
+}  // namespace vki::apps

@@ -1,0 +1,198 @@
+// `mpirun -np P vkinsitu render ...`: every rank reads the input (or its own file, when the
+// --particles path contains {rank}), keeps its share by --partition, renders it, and the ranks
+// composite sort-last; rank 0 writes the image (--gather root) or each rank writes its rows
+// (--gather none: OUT.rank<R>.png). Each step that precedes an exchange is agreed on by all
+// ranks first, so one rank's bad input is a clear error on every rank, never a hang.
+#include <cstdio>
+#include <filesystem>
+#include <glm/common.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "apps/render_flags.hpp"
+#include "composite/mpi_transport.hpp"
+#include "composite/partition.hpp"
+#include "composite/sort_last.hpp"
+#include "util/error.hpp"
+
+namespace vki::apps {
+namespace {
+
+using namespace composite;
+
+std::string replace_rank(std::string text, int rank) {
+  for (size_t at; (at = text.find("{rank}")) != std::string::npos;)
+    text.replace(at, 6, std::to_string(rank));
+  return text;
+}
+
+// The union of every rank's particle bounds: what the camera fit sees is the whole scene.
+Bounds global_bounds(Transport& transport, const Particles& mine) {
+  Bounds b = particle_bounds(mine);
+  char text[200];
+  std::snprintf(text, sizeof text, "%d %a %a %a %a %a %a", b.empty ? 1 : 0, b.lo.x, b.lo.y, b.lo.z,
+                b.hi.x, b.hi.y, b.hi.z);
+  Bounds all;
+  for (const std::string& value : transport.all_gather(text)) {
+    int empty = 1;
+    Bounds r;
+    std::sscanf(value.c_str(), "%d %la %la %la %la %la %la", &empty, &r.lo.x, &r.lo.y, &r.lo.z,
+                &r.hi.x, &r.hi.y, &r.hi.z);
+    if (empty) continue;
+    all.lo = all.empty ? r.lo : glm::min(all.lo, r.lo);
+    all.hi = all.empty ? r.hi : glm::max(all.hi, r.hi);
+    all.empty = false;
+  }
+  return all;
+}
+
+// The colour-map range over every rank's scalars, unless --scalar-range gives one.
+void agree_scalar_range(Transport& transport, const Particles& mine, FrameRequest& request) {
+  if (request.style.scalar_range || request.style.color_by != ColorBy::Scalar) return;
+  auto [lo, hi] = scalar_range(request.style, mine);
+  if (!mine.has_scalar()) lo = INFINITY, hi = -INFINITY;
+  char text[80];
+  std::snprintf(text, sizeof text, "%a %a", lo, hi);
+  double all_lo = INFINITY, all_hi = -INFINITY;
+  for (const std::string& value : transport.all_gather(text)) {
+    double a = 0, b = 0;
+    std::sscanf(value.c_str(), "%la %la", &a, &b);
+    all_lo = std::min(all_lo, a);
+    all_hi = std::max(all_hi, b);
+  }
+  request.style.scalar_range = all_lo <= all_hi ? std::pair{all_lo, all_hi} : std::pair{0.0, 1.0};
+}
+
+std::string tile_path(const std::string& path, int rank) {
+  if (path.empty()) return path;
+  std::filesystem::path p(path);
+  return (p.parent_path() /
+          (p.stem().string() + ".rank" + std::to_string(rank) + p.extension().string()))
+      .string();
+}
+
+nlohmann::json composite_json(const SortLastFrame& out, const RenderFlags& f, int ranks) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const RoundStats& r : out.color.rounds)
+    rounds.push_back({{"ms", r.ms},
+                      {"bytes_sent", r.bytes_sent},
+                      {"bytes_received", r.bytes_received},
+                      {"empty_messages", r.empty_messages_sent},
+                      {"pixels_combined", r.pixels_combined}});
+  nlohmann::json per_rank = nlohmann::json::array();
+  for (const RankReport& r : out.ranks)
+    per_rank.push_back({{"input", r.counts.input},
+                        {"in_view", r.counts.in_view()},
+                        {"render_ms", r.render_ms},
+                        {"composite_ms", r.composite_ms},
+                        {"bytes_sent", r.bytes_sent},
+                        {"bytes_received", r.bytes_received}});
+  return {{"ranks", ranks},
+          {"transport", "host-mpi"},
+          {"strategy", f.strategy},
+          {"codec", f.codec},
+          {"partition", f.partition},
+          {"combine", f.combine},
+          {"gather", f.gather},
+          {"color_ms", out.color.total_ms},
+          {"ids_ms", out.ids.total_ms},
+          {"rounds_rank0", rounds},
+          {"per_rank", per_rank}};
+}
+
+int run(Transport& t, const RenderFlags& f) {
+  Clock::time_point start = Clock::now();
+  const int rank = t.rank(), ranks = t.size();
+  SortLastOptions options;
+  Partition partition = Partition::None;
+  collectively(t, "checking the flags", [&] {
+    check_outputs(f);
+    options.composite.strategy = parse_strategy(f.strategy);
+    if (!f.radix.empty()) options.composite.strategy_options.radix = parse_radix(f.radix);
+    options.composite.codec = parse_codec(f.codec);
+    VKI_REQUIRE(f.gather == "root" || f.gather == "none", UsageError,
+                "--gather: expected root or none, got '" << f.gather << "'");
+    options.composite.gather = f.gather == "root";
+    options.backend = parse_combine_backend(f.combine);
+    partition = f.particles.find("{rank}") != std::string::npos ? Partition::None
+                                                                : parse_partition(f.partition);
+    // A bad strategy/radix for this rank count is a flag error too: find it now.
+    make_schedule(options.composite.strategy, ranks, rank, 1, options.composite.strategy_options);
+  });
+
+  Clock::time_point load_start = Clock::now();
+  Particles loaded;
+  collectively(t, "reading --particles",
+               [&] { loaded = load_input(replace_rank(f.particles, rank), f.scalar_column); });
+  double load_ms = ms_since(load_start);
+  Bounds bounds = global_bounds(t, loaded);
+  FrameRequest request;
+  collectively(t, "reading the render flags", [&] { request = make_request(f, loaded, bounds); });
+  agree_scalar_range(t, loaded, request);
+  Particles share = take_share(loaded, partition, rank, ranks);
+  if (partition == Partition::None) {
+    // Per-rank inputs: number the particles globally, rank after rank.
+    std::vector<std::string> counts = t.all_gather(std::to_string(share.size()));
+    uint64_t offset = 0;
+    for (int r = 0; r < rank; ++r) offset += std::stoull(counts[r]);
+    share.global_index.resize(share.size());
+    for (size_t i = 0; i < share.size(); ++i)
+      share.global_index[i] = static_cast<uint32_t>(offset + i);
+  }
+
+  std::unique_ptr<vk::Context> context;
+  std::unique_ptr<ComputeRasterizer> rasterizer;
+  collectively(t, "opening the Vulkan device", [&] {
+    context = std::make_unique<vk::Context>(vk::ContextOptions{f.device});
+    rasterizer = std::make_unique<ComputeRasterizer>(*context);
+  });
+  SortLastFrame out = render_sort_last(t, *context, *rasterizer, share, request, options);
+  collectively(t, "the Vulkan validation layer", [&] {
+    VKI_REQUIRE(context->validation_messages() == 0, Error,
+                context->validation_messages() << " validation message(s); see above");
+  });
+
+  double encode_ms = 0;
+  const bool writes = options.composite.gather ? rank == 0 : !out.final_region.empty();
+  std::string out_path = options.composite.gather ? f.out : tile_path(f.out, rank);
+  collectively(t, "writing the outputs", [&] {
+    if (!writes) return;
+    encode_ms =
+        options.composite.gather
+            ? write_outputs(f.out, f.depth_out, f.id_out, out.frame)
+            : write_outputs(out_path, tile_path(f.depth_out, rank), tile_path(f.id_out, rank),
+                            out.frame, out.final_region.row_begin, out.final_region.rows());
+  });
+  if (rank != 0) return 0;
+  Frame summary = out.frame;
+  summary.counts = out.totals;
+  double total_ms = ms_since(start);
+  if (f.json) {
+    nlohmann::json j = frame_json(out_path, summary, context->info(), load_ms, encode_ms, total_ms);
+    j["composite"] = composite_json(out, f, ranks);
+    std::cout << j.dump(2) << "\n";
+  } else {
+    print_summary(f, summary, context->info(), load_ms, encode_ms, total_ms);
+    std::printf("composite: %d ranks, %s, %s codec, %.2f ms (colour) + %.2f ms (ids)\n", ranks,
+                f.strategy.c_str(), f.codec.c_str(), out.color.total_ms, out.ids.total_ms);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_render_sort_last(const RenderFlags& f) {
+  MpiSession session;
+  std::unique_ptr<Transport> transport = make_mpi_transport();
+  try {
+    return run(*transport, f);
+  } catch (const CollectiveError&) {
+    throw;  // every rank throws the same: ordinary exit on all of them
+  } catch (const std::exception& e) {
+    // An error not agreed with the other ranks: they may wait for this one forever.
+    std::fprintf(stderr, "vkinsitu: rank %d failed: %s\n", transport->rank(), e.what());
+    MpiSession::abort(1);
+  }
+}
+
+}  // namespace vki::apps
