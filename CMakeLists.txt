@@ -37,7 +37,7 @@ if(VKINSITU_CUDA)
   endif()
 endif()
 if(VKINSITU_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_package(MPI REQUIRED COMPONENTS C)
 endif()
 
 find_package(Vulkan REQUIRED)

@@ -1,2 +1,5 @@
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE vkinsitu_render nlohmann_json::nlohmann_json CLI11::CLI11)
+add_executable(bench_composite bench_composite.cpp)
+target_link_libraries(bench_composite PRIVATE vkinsitu_sort_last nlohmann_json::nlohmann_json
+                                              CLI11::CLI11)

@@ -30,6 +30,6 @@ target_link_libraries(vkinsitu_sort_last PUBLIC vkinsitu_composite vkinsitu_rend
 # The host-mpi transport; the only MPI code.
 if(VKINSITU_MPI)
   add_library(vkinsitu_mpi STATIC mpi_transport.cpp)
-  target_link_libraries(vkinsitu_mpi PUBLIC vkinsitu_composite PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(vkinsitu_mpi PUBLIC VKINSITU_HAVE_MPI=1)
+  target_link_libraries(vkinsitu_mpi PUBLIC vkinsitu_composite PRIVATE MPI::MPI_C)
+  target_compile_definitions(vkinsitu_mpi PUBLIC VKINSITU_HAVE_MPI=1 PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()

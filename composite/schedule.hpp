@@ -47,10 +47,12 @@ struct Schedule {
   Region final_region;  // what this rank owns, fully combined, after the last round
 };
 
+// Auto is radix-k with automatic_radix(P): for P <= 8 that is direct send in one round; above,
+// rounds of k close to 8. Every strategy gives all ranks the same number of rounds (some empty).
 enum class Strategy { DirectSend, BinaryTree, BinarySwap, RadixK, Auto };
 
 struct StrategyOptions {
-  std::vector<uint32_t> radix;  // radix-k factors; empty = automatic (target k = 8)
+  std::vector<uint32_t> radix;  // radix-k factors; empty = automatic (target k = 8); not for Auto
 };
 
 // The schedule of rank `rank` of `ranks` for an image of `height` rows (compositing only; the

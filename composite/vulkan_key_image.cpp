@@ -13,13 +13,17 @@ struct CombinePush {
 
 }  // namespace
 
+void record_combine(vk::Context& context, VkCommandBuffer cb, uint64_t dst, uint64_t src,
+                    uint32_t count) {
+  CombinePush push{dst, src, count};
+  vk::Grid grid =
+      vk::grid_for((uint64_t{count} + 255) / 256, context.info().max_compute_work_group_count[0]);
+  context.pipeline(shaders::combine(), sizeof(CombinePush)).dispatch(cb, &push, grid.x, grid.y);
+}
+
 VulkanKeyImage::VulkanKeyImage(vk::Context& context, vk::Buffer& keys, uint32_t width,
                                uint32_t height)
-    : context_(context),
-      keys_(keys),
-      width_(width),
-      height_(height),
-      combine_(context.pipeline(shaders::combine(), sizeof(CombinePush))) {
+    : context_(context), keys_(keys), width_(width), height_(height) {
   VKI_REQUIRE(
       keys.size() >= uint64_t{width} * height * 8, Error,
       "key buffer of " << keys.size() << " bytes is too small for " << width << "x" << height);
@@ -42,10 +46,9 @@ void VulkanKeyImage::receive(Region region, std::span<const std::byte> message,
   if (!incoming_ || incoming_.size() < n * 8)
     incoming_ = vk::Buffer(context_, n * 8, vk::MemoryIntent::DeviceLocal);
   incoming_.upload(std::as_bytes(std::span(scratch_)));
-  CombinePush push{keys_.address() + offset(region), incoming_.address(), static_cast<uint32_t>(n)};
-  vk::Grid grid = vk::grid_for((n + 255) / 256, context_.info().max_compute_work_group_count[0]);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
-    combine_.dispatch(cb, &push, grid.x, grid.y);
+    record_combine(context_, cb, keys_.address() + offset(region), incoming_.address(),
+                   static_cast<uint32_t>(n));
     vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                 VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                 VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);

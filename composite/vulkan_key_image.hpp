@@ -10,6 +10,10 @@
 
 namespace vki::composite {
 
+// Records dst[i] = min(dst[i], src[i]) for `count` keys at the two device addresses.
+void record_combine(vk::Context& context, VkCommandBuffer cb, uint64_t dst, uint64_t src,
+                    uint32_t count);
+
 class VulkanKeyImage : public KeyImage {
  public:
   // `keys` holds width*height keys and must outlive this object.
@@ -29,7 +33,6 @@ class VulkanKeyImage : public KeyImage {
   vk::Context& context_;
   vk::Buffer& keys_;
   uint32_t width_, height_;
-  const vk::ComputePipeline& combine_;
   vk::Buffer incoming_;  // device copy of the last received region
   std::vector<uint64_t> scratch_;
 };

@@ -17,6 +17,8 @@ Schedule direct_send(int ranks, int rank, uint32_t height, const StrategyOptions
   const Region mine = blocks[static_cast<size_t>(rank)];
   if (ranks > 1) {
     Round round;
+    round.sends.reserve(static_cast<size_t>(ranks - 1));
+    round.receives.reserve(static_cast<size_t>(ranks - 1));
     for (int peer = 0; peer < ranks; ++peer) {
       if (peer == rank) continue;
       const Region theirs = blocks[static_cast<size_t>(peer)];

@@ -62,6 +62,8 @@ Schedule radix_k(int ranks, int rank, uint32_t height, const StrategyOptions& op
     const std::vector<Region> parts = split_rows(current, k);
     const Region keep = parts[static_cast<size_t>(digit)];
     Round round;
+    round.sends.reserve(k - 1);
+    round.receives.reserve(k - 1);
     for (int j = 0; j < radix; ++j) {
       if (j == digit) continue;
       const int peer = base + j * stride;

@@ -53,10 +53,14 @@ std::string check_region(const Region& region, int peer, int rank, int ranks, ui
 std::string run_round(const std::vector<const Round*>& rounds, ReceiveMode expected, State& state,
                       Outcome* counts) {
   const int ranks = static_cast<int>(rounds.size());
-  std::vector<std::pair<Transfer, size_t>> sends;  // with the payload's offset in `payload`
-  std::vector<Mask>& payload = state.payload;
+  auto& sends = state.sends;  // with each payload's offset in `payload`
+  auto& payload = state.payload;
+  auto& sent = state.sent;
+  auto& receives = state.receives;
+  sends.clear();
   payload.clear();
-  std::vector<Transfer> receives;
+  sent.clear();
+  receives.clear();
   for (int r = 0; r < ranks; ++r) {
     for (const Send& s : rounds[r]->sends) {
       if (std::string e = check_region(s.region, s.peer, r, ranks, state.height); !e.empty()) {
@@ -83,7 +87,6 @@ std::string run_round(const std::vector<const Round*>& rounds, ReceiveMode expec
   // Then the i-th receive is the i-th send.
   std::sort(sends.begin(), sends.end());
   std::sort(receives.begin(), receives.end());
-  std::vector<Transfer> sent;
   for (const auto& s : sends) sent.push_back(s.first);
   if (std::adjacent_find(sent.begin(), sent.end()) != sent.end()) {
     return "a region is sent twice to the same peer";

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "composite/schedule.hpp"
@@ -25,7 +26,11 @@ using Mask = uint64_t;
 struct State {
   uint32_t height = 0;
   std::vector<Mask> masks;
-  std::vector<Mask> payload, saved;  // scratch: payloads of a round, the root's rows
+  // Scratch, kept for its capacity: a round's transfers (packed) with payload offsets, its
+  // payloads, and the root's rows saved around a gather.
+  std::vector<std::pair<uint64_t, size_t>> sends;
+  std::vector<uint64_t> sent, receives;
+  std::vector<Mask> payload, saved;
   Mask* row(int rank) { return masks.data() + static_cast<size_t>(rank) * height; }
   const Mask* row(int rank) const { return masks.data() + static_cast<size_t>(rank) * height; }
 };
