@@ -18,6 +18,7 @@ if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
 fi
 export VKINSITU_DEVICE=gpu
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
+ldd build-gpu/apps/vkinsitu | grep "not found" && echo "missing shared libraries (above)"
 ./build-gpu/apps/vkinsitu info | tee "$out/info.txt"
 echo "== tests on the GPU"
 ctest --test-dir build-gpu -j 8 --output-on-failure --timeout 300 2>&1 | tee "$out/ctest.txt" | tail -40
@@ -25,6 +26,11 @@ echo "== benchmarks"
 for spec in random:1000000 random:6000000; do
   ./build-gpu/bench/bench_render --particles "$spec" --size 1024x1024 --repeat 50 | tee -a "$out/bench.jsonl"
 done
+./build-gpu/bench/bench_composite --mode throughput --pixels 268435456 --repeat 10 | tee -a "$out/composite.jsonl"
+./build-gpu/bench/bench_composite --mode wire | tee -a "$out/composite.jsonl"
 ./build-gpu/apps/vkinsitu render --particles sample --size 1024x1024 --out "$out/sample_gpu.png" \
   --id-out "$out/sample_gpu_ids.npy" --depth-out "$out/sample_gpu_depth.npy" --json > "$out/sample_gpu.json"
 cat "$out/sample_gpu.json"
+echo "== compositing sweep (last: it may be cut by the time limit; rows are kept as they come)"
+timeout "${SWEEP_SECONDS:-300}" ./build-gpu/bench/bench_composite --mode sweep --particles random:6000000 \
+  --repeat 3 | tee -a "$out/composite_sweep.jsonl" | tail -3
