@@ -530,7 +530,8 @@ class GoodRunTest(CliTestCase):
         args = ["render", "--particles", "random:50:7", "--out", "o.png", "--size", "24x16",
                 "--depth-out", "d.npy", "--id-out", "i.npy", "--shading", "flat",
                 "--color-by", "scalar", "--scalar-range", "0,1", "--background", "0,0,0",
-                "--color", "255,255,255", "--view", "top", "--device", "cpu"]
+                "--color", "255,255,255", "--view", "top",
+                "--device", self.env["VKINSITU_DEVICE"]]
         self.assert_good(args, ["o.png", "d.npy", "i.npy"])
         self.assertEqual(png_size(self.path("o.png"))[:2], (24, 16))
         self.assertEqual(tuple(read_npy(self.path("d.npy"))[0]["shape"]), (16, 24))
