@@ -88,14 +88,54 @@ uint64_t CompositeStats::bytes_received() const {
   return total;
 }
 
-CompositeStats run_composite(Transport& transport, KeyImage& image,
-                             const CompositeOptions& options) {
+namespace {
+
+constexpr int kGatherTag = 1 << 20;  // above any round index
+
+// The ranks that take part. A rank whose image is known to be empty contributes nothing to the
+// min, so it can drop out and the schedule runs over the others, renumbered — when the strategy
+// allows: given radix factors fix the rank count, and tiled output (no gather) needs every rank.
+std::vector<int> participants(Transport& transport, bool image_is_empty,
+                              const CompositeOptions& options) {
+  std::vector<int> ranks(transport.size());
+  for (int r = 0; r < transport.size(); ++r) ranks[r] = r;
+  if (!options.drop_empty_ranks || !options.strategy_options.radix.empty() || !options.gather)
+    return ranks;
+  std::vector<std::string> flags = transport.all_gather(image_is_empty ? "0" : "1");
+  std::vector<int> active;
+  for (int r = 0; r < transport.size(); ++r)
+    if (flags[r] == "1") active.push_back(r);
+  return active;
+}
+
+// Rank `rank`'s schedule among `active`, with peers translated back to transport ranks; an
+// inactive rank has nothing to do.
+Schedule schedule_among(const std::vector<int>& active, int rank, uint32_t height,
+                        const CompositeOptions& options) {
+  auto at = std::find(active.begin(), active.end(), rank);
+  if (at == active.end()) return {};
+  Schedule s =
+      make_schedule(options.strategy, static_cast<int>(active.size()),
+                    static_cast<int>(at - active.begin()), height, options.strategy_options);
+  for (Round& round : s.rounds) {
+    for (Send& send : round.sends) send.peer = active[send.peer];
+    for (Receive& receive : round.receives) receive.peer = active[receive.peer];
+  }
+  return s;
+}
+
+}  // namespace
+
+CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& options,
+                             bool image_is_empty) {
   Clock::time_point start = Clock::now();
   const int ranks = transport.size(), rank = transport.rank();
   VKI_REQUIRE(options.root >= 0 && options.root < ranks, UsageError,
               "compositing root " << options.root << " is not a rank of " << ranks);
-  Schedule schedule =
-      make_schedule(options.strategy, ranks, rank, image.height(), options.strategy_options);
+  // Validate the strategy for the full rank count, so a bad --radix fails the same everywhere.
+  make_schedule(options.strategy, ranks, rank, image.height(), options.strategy_options);
+  const std::vector<int> active = participants(transport, image_is_empty, options);
+  Schedule schedule = schedule_among(active, rank, image.height(), options);
 
   DepthRange range;
   if (options.codec == Codec::Compact) range = agree_depth_range(transport, image);
@@ -103,6 +143,7 @@ CompositeStats run_composite(Transport& transport, KeyImage& image,
   if (options.codec == Codec::Compact) image.quantize(codec);
 
   CompositeStats stats;
+  stats.participants = static_cast<int>(active.size());
   int tag = 0;
   for (const Round& round : schedule.rounds)
     stats.rounds.push_back(run_round(transport, image, round, tag++, codec, true));
@@ -111,13 +152,11 @@ CompositeStats run_composite(Transport& transport, KeyImage& image,
     // Every rank's final region follows from the same pure schedule function: no messages.
     std::vector<Region> finals(ranks);
     for (int r = 0; r < ranks; ++r)
-      finals[r] = r == rank ? schedule.final_region
-                            : make_schedule(options.strategy, ranks, r, image.height(),
-                                            options.strategy_options)
-                                  .final_region;
-    // Copies must carry background too, so the gather never skips.
-    stats.rounds.push_back(
-        run_round(transport, image, gather_round(finals, rank, options.root), tag, codec, false));
+      finals[r] = schedule_among(active, r, image.height(), options).final_region;
+    // Copies must carry background too, so the gather never skips. Rows no rank owns (every
+    // rank dropped out) stay as the root has them: background.
+    stats.rounds.push_back(run_round(transport, image, gather_round(finals, rank, options.root),
+                                     kGatherTag, codec, false));
     stats.final_region = rank == options.root ? Region{0, image.height()} : Region{};
   }
   stats.total_ms = ms_since(start);

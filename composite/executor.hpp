@@ -19,6 +19,7 @@ struct CompositeOptions {
   Codec codec = Codec::Exact;
   bool gather = true;  // bring the final regions to `root`; false leaves them distributed
   int root = 0;
+  bool drop_empty_ranks = true;  // ranks with an empty image sit out (see executor.cpp)
 };
 
 struct RoundStats {
@@ -31,14 +32,17 @@ struct RoundStats {
 struct CompositeStats {
   std::vector<RoundStats> rounds;  // the schedule's rounds, then the gather if any
   double total_ms = 0;
-  Region final_region;  // what this rank owns after compositing (the whole image on root after a
-                        // gather)
+  // What this rank owns after compositing (the whole image on the root after a gather).
+  Region final_region;
+  int participants = 0;  // ranks that took part in the rounds
   uint64_t bytes_sent() const;
   uint64_t bytes_received() const;
 };
 
 // Collective over `transport`: every rank calls it with its own image of the same size.
-CompositeStats run_composite(Transport& transport, KeyImage& image,
-                             const CompositeOptions& options);
+// `image_is_empty` lets a rank that rendered nothing in view (known without reading the image
+// back) drop out of the schedule.
+CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& options,
+                             bool image_is_empty = false);
 
 }  // namespace vki::composite

@@ -24,16 +24,17 @@ std::string describe(const FrameRequest& r, const SortLastOptions& o) {
 // Composites the keys now in the rasterizer's key buffer.
 CompositeStats composite_keys(Transport& transport, vk::Context& context,
                               ComputeRasterizer& rasterizer, const FrameRequest& request,
-                              const SortLastOptions& options, const CompositeOptions& composite) {
+                              const SortLastOptions& options, const CompositeOptions& composite,
+                              bool empty) {
   if (options.backend == CombineBackend::Vulkan) {
     VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height);
-    return run_composite(transport, image, composite);
+    return run_composite(transport, image, composite, empty);
   }
   const uint64_t pixels = uint64_t{request.width} * request.height;
   std::vector<uint64_t> keys(pixels);
   rasterizer.key_buffer().read(std::as_writable_bytes(std::span(keys)));
   CpuKeyImage image(request.width, request.height, std::move(keys));
-  CompositeStats stats = run_composite(transport, image, composite);
+  CompositeStats stats = run_composite(transport, image, composite, empty);
   rasterizer.key_buffer().upload(std::as_bytes(std::span(image.keys())));
   return stats;
 }
@@ -80,14 +81,16 @@ SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
   const bool decode_here = !options.composite.gather || root;
   if (request.want_rgba || request.want_depth) {
     rasterizer.render_keys(request, Payload::Color, frame);
-    out.color = composite_keys(transport, context, rasterizer, request, options, options.composite);
+    out.color = composite_keys(transport, context, rasterizer, request, options, options.composite,
+                               frame.counts.in_view() == 0);
     if (decode_here) rasterizer.resolve(request, frame);
   }
   if (request.want_ids) {
     CompositeOptions ids = options.composite;
     if (ids.codec == Codec::Compact) ids.codec = Codec::Sparse;
     rasterizer.render_keys(request, Payload::Id, frame);
-    out.ids = composite_keys(transport, context, rasterizer, request, options, ids);
+    out.ids = composite_keys(transport, context, rasterizer, request, options, ids,
+                             frame.counts.in_view() == 0);
     if (decode_here) rasterizer.read_ids(frame);
   }
   out.final_region =

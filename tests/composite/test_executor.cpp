@@ -132,6 +132,36 @@ TEST(Executor, BackgroundRegionsTravelAsEmptyMessagesAndSparseSendsLess) {
   EXPECT_EQ(empty, 2u * 4 * 3);
 }
 
+TEST(Executor, RanksWithEmptyImagesDropOut) {
+  const uint32_t w = 16, h = 11;
+  for (Strategy strategy :
+       {Strategy::DirectSend, Strategy::BinarySwap, Strategy::BinaryTree, Strategy::Auto}) {
+    // Ranks 0 (the root), 2 and 5 of 7 have nothing in view.
+    auto empty = [](int r) { return r == 0 || r == 2 || r == 5; };
+    std::vector<uint64_t> expected(w * h, kBackgroundKey);
+    for (int r = 0; r < 7; ++r)
+      if (!empty(r)) combine_min(expected, synthetic_image(r, w, h));
+    std::vector<uint64_t> root_keys;
+    std::mutex mutex;
+    run_local_ranks(7, [&](Transport& t) {
+      bool nothing = empty(t.rank());
+      CpuKeyImage image(
+          w, h,
+          nothing ? std::vector<uint64_t>(w * h, kBackgroundKey) : synthetic_image(t.rank(), w, h));
+      CompositeOptions options;
+      options.strategy = strategy;
+      CompositeStats stats = run_composite(t, image, options, nothing);
+      std::lock_guard lock(mutex);
+      EXPECT_EQ(stats.participants, 4);
+      if (nothing) {
+        EXPECT_EQ(stats.bytes_sent(), 0u) << "rank " << t.rank();
+      }
+      if (t.rank() == 0) root_keys = image.keys();
+    });
+    EXPECT_EQ(root_keys, expected) << strategy_name(strategy);
+  }
+}
+
 TEST(Executor, AgreementNamesTheFailingRank) {
   try {
     run_local_ranks(3, [&](Transport& t) {
