@@ -45,7 +45,7 @@ Completion LocalTransport::wait_any(std::span<Request> requests) {
                   "local transport: a message of " << message.size() << " bytes from rank "
                                                    << p.peer << " overflows a receive of "
                                                    << p.bytes.size());
-      std::memcpy(p.bytes.data(), message.data(), message.size());
+      if (!message.empty()) std::memcpy(p.bytes.data(), message.data(), message.size());
       requests[i] = kNoRequest;
       return {i, message.size()};
     }

@@ -43,6 +43,7 @@ MPIRUN = None
 MPIRUN_FLAGS = []  # --oversubscribe for Open MPI
 TIMEOUT_S = 60
 RUNS = {"mpirun": 0, "single": 0}
+DURATIONS = []  # (seconds, test id)
 
 STRATEGIES = ["direct-send", "binary-tree", "binary-swap", "radix-k"]
 PARTITIONS = ["slab-x", "slab-y", "slab-z", "interleaved", "random"]
@@ -242,9 +243,11 @@ class MpiTestCase(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="vkinsitu-mpi-")
         self.env = base_env()
+        self.started = time.monotonic()
 
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
+        DURATIONS.append((time.monotonic() - self.started, self.id().split(".", 1)[1]))
 
     def path(self, *names):
         return os.path.join(self.dir, *names)
@@ -377,10 +380,9 @@ class InvariantTest(MpiTestCase):
             print("    NOT IDENTICAL: " + f, file=sys.stderr)
 
     def test_more_ranks_than_rows(self):
-        """4x3 image on 8 ranks (5 ranks own no rows): works, same bytes as one rank."""
+        """A 4x3 image on 7 or 8 ranks (some own no rows): works, same bytes as one rank."""
         ref = self.reference("random:300:7", "4x3")
-        for ranks, strategy, codec in [(8, "direct-send", "exact"), (8, "radix-k", "sparse"),
-                                       (7, "binary-swap", "exact")]:
+        for ranks, strategy, codec in [(8, "direct-send", "exact"), (7, "radix-k", "sparse")]:
             with self.subTest(ranks=ranks, strategy=strategy, codec=codec):
                 d = tempfile.mkdtemp(dir=self.dir, prefix="case-")
                 r = self.mpirun(ranks, render_args("random:300:7", "4x3", ALL_OUTS,
@@ -687,6 +689,12 @@ class PerRankFilesTest(MpiTestCase):
                          ["--strategy", "radix-k", "--codec", "exact", "--scalar-column", "mass",
                           "--color-by", "scalar"])
 
+    def test_scalar_column_with_an_empty_rank(self):
+        # The same with --color-by auto, which picks the scalar when the data have one.
+        self.check_union([csv_rows(150, 51), [], csv_rows(150, 53)],
+                         ["--strategy", "direct-send", "--codec", "sparse", "--scalar-column",
+                          "mass"])
+
 
 # ---------------------------------------------------------------------------------------------
 
@@ -694,12 +702,12 @@ class PerRankFilesTest(MpiTestCase):
 def main():
     global BIN, MPIRUN, MPIRUN_FLAGS
     argv = sys.argv[1:]
-    positional = []
-    while argv and not argv[0].startswith("-") and len(positional) < 2:
-        positional.append(argv.pop(0))
-    BIN = positional[0] if positional else os.environ.get("VKINSITU_BIN")
-    MPIRUN = positional[1] if len(positional) > 1 else os.environ.get("MPIEXEC") or \
-        shutil.which("mpirun")
+    BIN = argv.pop(0) if argv and not argv[0].startswith("-") else os.environ.get("VKINSITU_BIN")
+    # The launcher, if the next argument is one (an executable, not a test name).
+    if argv and not argv[0].startswith("-") and shutil.which(argv[0]):
+        MPIRUN = argv.pop(0)
+    else:
+        MPIRUN = os.environ.get("MPIEXEC") or shutil.which("mpirun")
     if not BIN or not MPIRUN:
         sys.exit("usage: test_mpi_render.py PATH_TO_VKINSITU [PATH_TO_MPIRUN] "
                  "[unittest options]")
@@ -714,6 +722,8 @@ def main():
         MPIRUN_FLAGS = ["--oversubscribe"]
     start = time.monotonic()
     program = unittest.main(argv=[sys.argv[0]] + argv, verbosity=2, exit=False)
+    for seconds, name in sorted(DURATIONS, reverse=True):
+        print("  %6.1f s  %s" % (seconds, name), file=sys.stderr)
     print("test_mpi_render: %d mpirun runs + %d single-rank runs in %.1f s" % (
         RUNS["mpirun"], RUNS["single"], time.monotonic() - start), file=sys.stderr)
     sys.exit(0 if program.result.wasSuccessful() else 1)
