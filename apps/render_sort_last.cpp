@@ -1,8 +1,9 @@
 // `mpirun -np P vkinsitu render ...`: every rank reads the input (or its own file, when the
 // --particles path contains {rank}), keeps its share by --partition, renders it, and the ranks
 // composite sort-last; rank 0 writes the image (--gather root) or each rank writes its rows
-// (--gather none: OUT.rank<R>.png). Each step that precedes an exchange is agreed on by all
-// ranks first, so one rank's bad input is a clear error on every rank, never a hang.
+// (--gather none: OUT.rows<B>-<E>.png holding rows [B, E)). Each step that precedes an exchange is
+// agreed on by all ranks first, so one rank's bad input is a clear error on every rank, never a
+// hang.
 #include <cstdio>
 #include <filesystem>
 #include <glm/common.hpp>
@@ -46,6 +47,21 @@ Bounds global_bounds(Transport& transport, const Particles& mine) {
   return all;
 }
 
+// `--color-by auto` decided once for all ranks: scalar only if every rank that holds particles
+// has a scalar (ranks with none abstain), so ranks cannot colour the same scene differently.
+std::string agree_color_by(Transport& transport, const std::string& flag, const Particles& mine) {
+  if (flag != "auto") return flag;
+  bool any = false, all = true;
+  for (const std::string& v : transport.all_gather(mine.size() == 0    ? "-"
+                                                   : mine.has_scalar() ? "1"
+                                                                       : "0")) {
+    if (v == "-") continue;
+    any = true;
+    all = all && v == "1";
+  }
+  return any && all ? "scalar" : "uniform";
+}
+
 // The colour-map range over every rank's scalars, unless --scalar-range gives one.
 void agree_scalar_range(Transport& transport, const Particles& mine, FrameRequest& request) {
   if (request.style.scalar_range || request.style.color_by != ColorBy::Scalar) return;
@@ -63,11 +79,13 @@ void agree_scalar_range(Transport& transport, const Particles& mine, FrameReques
   request.style.scalar_range = all_lo <= all_hi ? std::pair{all_lo, all_hi} : std::pair{0.0, 1.0};
 }
 
-std::string tile_path(const std::string& path, int rank) {
+// A tile is named by the rows it holds, [begin, end): OUT.rows<begin>-<end>.png. Rank order is
+// not row order (binary swap), so the name is what lets tiles be put back together.
+std::string tile_path(const std::string& path, Region rows) {
   if (path.empty()) return path;
   std::filesystem::path p(path);
-  return (p.parent_path() /
-          (p.stem().string() + ".rank" + std::to_string(rank) + p.extension().string()))
+  return (p.parent_path() / (p.stem().string() + ".rows" + std::to_string(rows.row_begin) + "-" +
+                             std::to_string(rows.row_end) + p.extension().string()))
       .string();
 }
 
@@ -127,7 +145,12 @@ int run(Transport& t, const RenderFlags& f) {
   double load_ms = ms_since(load_start);
   Bounds bounds = global_bounds(t, loaded);
   FrameRequest request;
-  collectively(t, "reading the render flags", [&] { request = make_request(f, loaded, bounds); });
+  RenderFlags resolved = f;
+  resolved.color_by = agree_color_by(t, f.color_by, loaded);
+  collectively(t, "reading the render flags",
+               [&] { request = make_request(resolved, loaded, bounds); });
+  // Before any exchange that depends on them, the ranks must mean the same frame.
+  agree_same(t, "the frame settings", frame_settings(request, options));
   agree_scalar_range(t, loaded, request);
   Particles share = take_share(loaded, partition, rank, ranks);
   if (partition == Partition::None) {
@@ -154,14 +177,14 @@ int run(Transport& t, const RenderFlags& f) {
 
   double encode_ms = 0;
   const bool writes = options.composite.gather ? rank == 0 : !out.final_region.empty();
-  std::string out_path = options.composite.gather ? f.out : tile_path(f.out, rank);
+  std::string out_path = options.composite.gather ? f.out : tile_path(f.out, out.final_region);
   collectively(t, "writing the outputs", [&] {
     if (!writes) return;
-    encode_ms =
-        options.composite.gather
-            ? write_outputs(f.out, f.depth_out, f.id_out, out.frame)
-            : write_outputs(out_path, tile_path(f.depth_out, rank), tile_path(f.id_out, rank),
-                            out.frame, out.final_region.row_begin, out.final_region.rows());
+    encode_ms = options.composite.gather
+                    ? write_outputs(f.out, f.depth_out, f.id_out, out.frame)
+                    : write_outputs(out_path, tile_path(f.depth_out, out.final_region),
+                                    tile_path(f.id_out, out.final_region), out.frame,
+                                    out.final_region.row_begin, out.final_region.rows());
   });
   if (rank != 0) return 0;
   Frame summary = out.frame;

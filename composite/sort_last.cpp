@@ -1,6 +1,7 @@
 #include "composite/sort_last.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 
@@ -9,17 +10,6 @@
 
 namespace vki::composite {
 namespace {
-
-std::string describe(const FrameRequest& r, const SortLastOptions& o) {
-  std::ostringstream s;
-  s << r.width << "x" << r.height << " strategy=" << strategy_name(o.composite.strategy)
-    << " radix=";
-  for (uint32_t k : o.composite.strategy_options.radix) s << k << ",";
-  s << " codec=" << codec_name(o.composite.codec) << " gather=" << o.composite.gather
-    << " backend=" << combine_backend_name(o.backend) << " rgba=" << r.want_rgba
-    << " depth=" << r.want_depth << " ids=" << r.want_ids;
-  return s.str();
-}
 
 // Composites the keys now in the rasterizer's key buffer.
 CompositeStats composite_keys(Transport& transport, vk::Context& context,
@@ -59,6 +49,31 @@ RankReport decode_report(const std::string& text) {
 
 }  // namespace
 
+std::string frame_settings(const FrameRequest& r, const SortLastOptions& o) {
+  // %a prints doubles exactly, so "the same camera" means the same bits.
+  char camera[400];
+  const Camera& c = r.camera;
+  std::snprintf(camera, sizeof camera, "eye=%a,%a,%a target=%a,%a,%a up=%a,%a,%a fov=%a", c.eye.x,
+                c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+                c.fov_y_deg);
+  std::ostringstream s;
+  s << r.width << "x" << r.height << " " << camera << " shading=" << int(r.style.shading)
+    << " color_by=" << int(r.style.color_by) << " color=" << r.style.uniform_rgba
+    << " background=" << r.style.background_rgba;
+  if (r.style.scalar_range) {
+    char range[100];
+    std::snprintf(range, sizeof range, " range=%a,%a", r.style.scalar_range->first,
+                  r.style.scalar_range->second);
+    s << range;
+  }
+  s << " strategy=" << strategy_name(o.composite.strategy) << " radix=";
+  for (uint32_t k : o.composite.strategy_options.radix) s << k << ",";
+  s << " codec=" << codec_name(o.composite.codec) << " gather=" << o.composite.gather
+    << " backend=" << combine_backend_name(o.backend) << " rgba=" << r.want_rgba
+    << " depth=" << r.want_depth << " ids=" << r.want_ids;
+  return s.str();
+}
+
 CombineBackend parse_combine_backend(const std::string& text) {
   if (text == "cpu") return CombineBackend::Cpu;
   if (text == "vulkan") return CombineBackend::Vulkan;
@@ -72,7 +87,7 @@ const char* combine_backend_name(CombineBackend backend) {
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
                                const FrameRequest& request, const SortLastOptions& options) {
-  agree_same(transport, "the frame settings", describe(request, options));
+  agree_same(transport, "the frame settings", frame_settings(request, options));
   SortLastFrame out;
   Frame& frame = out.frame;
   collectively(transport, "upload", [&] { rasterizer.upload(share, request, frame); });

@@ -36,6 +36,10 @@ struct SortLastFrame {
   FrameCounts totals;             // counts summed over ranks
 };
 
+// Everything about a frame that every rank must agree on (size, camera to the bit, style,
+// strategy, codec, outputs), as one comparable line.
+std::string frame_settings(const FrameRequest& request, const SortLastOptions& options);
+
 // Collective. `share` is this rank's particles (global_index set); every rank passes the same
 // request and options (checked: a disagreement is an error on every rank, before any exchange).
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,

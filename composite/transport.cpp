@@ -17,7 +17,7 @@ void agree(Transport& transport, const std::string& step, const std::string& err
     failures << (failed++ ? "; " : "") << "rank " << r << ": " << all[r].substr(1);
   }
   VKI_REQUIRE(
-      failed == 0, UsageError,
+      failed == 0, CollectiveError,
       step << " failed on " << failed << " of " << all.size() << " ranks: " << failures.str());
 }
 

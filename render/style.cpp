@@ -19,7 +19,8 @@ ColorBy parse_color_by(const std::string& text, const Particles& particles) {
   if (text == "uniform") return ColorBy::Uniform;
   if (text == "id") return ColorBy::Id;
   if (text == "scalar") {
-    VKI_REQUIRE(particles.has_scalar(), UsageError,
+    // An empty share (a rank with nothing) has no scalars to show, and needs none.
+    VKI_REQUIRE(particles.has_scalar() || particles.size() == 0, UsageError,
                 "--color-by scalar: " << particles.source << " has no scalar column");
     return ColorBy::Scalar;
   }

@@ -16,8 +16,8 @@ What is checked:
   2. --codec compact (lossy: RGB565 colour, 16-bit depth): against exact, every channel is within
      COMPACT_MAX_CHANNEL_ERROR on at least COMPACT_MIN_CLOSE_FRACTION of the pixels; IDs (which
      travel sparse) are exact; the image and depth are byte-identical across strategies.
-  3. --gather none: each rank writes OUT.rank<R>.png (and depth / id tiles) holding its rows;
-     the tiles, in rank order, are the single-rank image; ranks with no rows write nothing.
+  3. --gather none: each rank writes OUT.rows<B>-<E>.png (and depth / id tiles) holding rows
+     [B, E); the tiles, in row order, are the single-rank image; ranks with no rows write nothing.
   4. Faults: a rank's missing or malformed per-rank file, ranks that disagree on the frame
      (MPMD), bad flag values, impossible --radix: non-zero exit (2, as without mpirun), a message
      naming the rank / flag / value, no output file; more ranks than rows works.
@@ -27,6 +27,7 @@ What is checked:
 import ast
 import json
 import os
+import re
 import random
 import shutil
 import signal
@@ -380,7 +381,7 @@ class InvariantTest(MpiTestCase):
             print("    NOT IDENTICAL: " + f, file=sys.stderr)
 
     def test_more_ranks_than_rows(self):
-        """A 4x3 image on 7 or 8 ranks (some own no rows): works, same bytes as one rank."""
+        # A 4x3 image on 7 or 8 ranks (some own no rows): works, same bytes as one rank.
         ref = self.reference("random:300:7", "4x3")
         for ranks, strategy, codec in [(8, "direct-send", "exact"), (7, "radix-k", "sparse")]:
             with self.subTest(ranks=ranks, strategy=strategy, codec=codec):
@@ -467,27 +468,29 @@ class GatherNoneTest(MpiTestCase):
         self.assertEqual(r.returncode, 0, "expected exit status 0" + info)
         self.assertNotIn("validation", r.stderr.lower(), info)
         files = tree(d)
-        writers = [rank for rank in range(ranks) if "o.rank%d.png" % rank in files]
-        expected = {"%s.rank%d.%s" % (stem, rank, ext) for rank in writers
+        # Tiles are named by the rows they hold, [begin, end): o.rows<begin>-<end>.png.
+        tiles = sorted((int(m.group(1)), int(m.group(2)))
+                       for m in (re.fullmatch(r"o\.rows(\d+)-(\d+)\.png", f) for f in files) if m)
+        writers = ["%d-%d" % t for t in tiles]
+        expected = {"%s.rows%d-%d.%s" % (stem, b, e, ext) for b, e in tiles
                     for stem, ext in [("o", "png"), ("d", "npy"), ("i", "npy")]}
         self.assertEqual(sorted(files), sorted(expected),
                          "each writing rank writes exactly its three tiles, nothing else" + info)
         self.assertTrue(writers, "no rank wrote a tile" + info)
-        rows, depth, ids, placement = [], b"", b"", []
-        for rank in writers:
-            w, h, _, tile_rows = read_png(os.path.join(d, "o.rank%d.png" % rank))
-            self.assertEqual(w, width, "tile of rank %d: width" % rank)
-            self.assertGreater(h, 0, "tile of rank %d is empty" % rank)
+        rows, depth, ids = [], b"", b""
+        next_row = 0
+        for begin, end in tiles:
+            self.assertEqual(begin, next_row, "tiles must cover the rows without gaps" + info)
+            next_row = end
+            w, h, _, tile_rows = read_png(os.path.join(d, "o.rows%d-%d.png" % (begin, end)))
+            self.assertEqual(w, width, "tile %d-%d: width" % (begin, end))
+            self.assertEqual(h, end - begin, "tile %d-%d: height" % (begin, end))
             rows += tile_rows
-            # Where in the image these rows are (for the message, if the order is wrong).
-            at = [y for y in range(height - h + 1) if ref_rows[y:y + h] == tile_rows]
-            placement.append("rank %d: %d rows, image rows %s" % (
-                rank, h, "%d.." % at[0] if len(at) == 1 else "?" if not at else "ambiguous"))
             for name, dtype, size_of in [("d", "<f4", 4), ("i", "<i8", 8)]:
-                header, data = read_npy(os.path.join(d, "%s.rank%d.npy" % (name, rank)))
+                header, data = read_npy(os.path.join(d, "%s.rows%d-%d.npy" % (name, begin, end)))
                 self.assertEqual(header["descr"], dtype)
                 self.assertEqual(tuple(header["shape"]), (h, width),
-                                 "%s.rank%d.npy shape" % (name, rank))
+                                 "%s.rows%d-%d.npy shape" % (name, begin, end))
                 self.assertEqual(len(data), h * width * size_of)
                 if name == "d":
                     depth += data
@@ -496,8 +499,8 @@ class GatherNoneTest(MpiTestCase):
         self.assertLessEqual(len(writers), height, "more tiles than rows" + info)
         self.assertEqual(len(rows), height, "tiles hold %d rows, the image %d (writers %s)%s" % (
             len(rows), height, writers, info))
-        self.assertTrue(rows == ref_rows, "tiles in rank order differ from the single-rank "
-                        "image (%s)%s" % ("; ".join(placement), info))
+        self.assertTrue(rows == ref_rows, "tiles in row order differ from the single-rank "
+                        "image" + info)
         self.assertTrue(depth == parse_npy(ref["d.npy"])[1], "depth tiles differ" + info)
         self.assertTrue(ids == parse_npy(ref["i.npy"])[1], "id tiles differ" + info)
         return writers
@@ -512,9 +515,9 @@ class GatherNoneTest(MpiTestCase):
             with self.subTest(ranks=ranks, flags=" ".join(flags)):
                 writers = self.check_tiles(ranks, "random:3000:7", "96x64", flags)
                 if "binary-tree" not in flags:
-                    self.assertEqual(writers, list(range(ranks)), "every rank owns rows")
+                    self.assertEqual(len(writers), ranks, "every rank owns rows")
                 else:
-                    self.assertEqual(writers, [0], "binary-tree: the root owns every row")
+                    self.assertEqual(writers, ["0-64"], "binary-tree: the root owns every row")
 
     def test_more_ranks_than_rows_write_nothing(self):
         for strategy in ["direct-send", "binary-swap", "radix-k"]:
@@ -604,17 +607,17 @@ class FaultTest(MpiTestCase):
         self.assert_fails(r, ["--radix", "4,2", "8", "6"])
 
     def test_agreed_errors_exit_with_status_2(self):
-        """A bad input is exit status 2 without mpirun (test_cli.py); every rank agrees on the
-        error before any exchange, so every rank can end normally with that status rather
-        than abort (MPI_Abort's status is 1)."""
+        # A bad input is exit status 2 without mpirun (test_cli.py). Every rank agrees on the
+        # error before any exchange, so every rank can end normally with that status instead
+        # of calling MPI_Abort (whose status is 1).
         cases = [("missing rank file", self.per_rank(3)),
                  ("bad --codec", self.mpirun(2, render_args("random:200:3", "32x32", ALL_OUTS,
                                                             ["--codec", "zip"])))]
         for name, r in cases:
             with self.subTest(case=name):
-                self.assertNotIn("MPI_ABORT", r.stderr, "aborted instead of ending normally" +
-                                 r.describe())
                 self.assertEqual(r.returncode, 2, "expected exit status 2 (bad input)" +
+                                 r.describe())
+                self.assertNotIn("MPI_ABORT", r.stderr, "aborted instead of ending normally" +
                                  r.describe())
 
     def test_ranks_whose_data_differ_in_having_a_scalar(self):
