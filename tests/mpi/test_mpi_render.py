@@ -721,7 +721,7 @@ def main():
         MPIRUN = os.path.abspath(MPIRUN)
     version = subprocess.run([MPIRUN, "--version"], capture_output=True, text=True,
                              timeout=TIMEOUT_S)
-    if "open mpi" in (version.stdout + version.stderr).lower():
+    if any(name in (version.stdout + version.stderr).lower() for name in ("open mpi", "openrte")):
         MPIRUN_FLAGS = ["--oversubscribe"]
     start = time.monotonic()
     program = unittest.main(argv=[sys.argv[0]] + argv, verbosity=2, exit=False)
