@@ -17,6 +17,8 @@ if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
   mkdir -p "$(dirname "$build_root")" && ln -s "$(pwd)" "$build_root"
 fi
 export VKINSITU_DEVICE=gpu
+# mpirun runs as root on these machines.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
 ldd build-gpu/apps/vkinsitu | grep "not found" && echo "missing shared libraries (above)"
 ./build-gpu/apps/vkinsitu info | tee "$out/info.txt"
@@ -26,11 +28,13 @@ echo "== benchmarks"
 for spec in random:1000000 random:6000000; do
   ./build-gpu/bench/bench_render --particles "$spec" --size 1024x1024 --repeat 50 | tee -a "$out/bench.jsonl"
 done
-./build-gpu/bench/bench_composite --mode throughput --pixels 268435456 --repeat 10 | tee -a "$out/composite.jsonl"
-./build-gpu/bench/bench_composite --mode wire | tee -a "$out/composite.jsonl"
+if [ -z "${SKIP_COMPOSITE_BENCH:-}" ]; then
+  ./build-gpu/bench/bench_composite --mode throughput --pixels 268435456 --repeat 10 | tee -a "$out/composite.jsonl"
+  ./build-gpu/bench/bench_composite --mode wire | tee -a "$out/composite.jsonl"
+fi
 ./build-gpu/apps/vkinsitu render --particles sample --size 1024x1024 --out "$out/sample_gpu.png" \
   --id-out "$out/sample_gpu_ids.npy" --depth-out "$out/sample_gpu_depth.npy" --json > "$out/sample_gpu.json"
 cat "$out/sample_gpu.json"
 echo "== compositing sweep (last: it may be cut by the time limit; rows are kept as they come)"
 timeout "${SWEEP_SECONDS:-300}" ./build-gpu/bench/bench_composite --mode sweep --particles random:6000000 \
-  --repeat 3 | tee -a "$out/composite_sweep.jsonl" | tail -3
+  --repeat 3 ${SWEEP_ARGS:-} | tee -a "$out/composite_sweep.jsonl" | tail -3
