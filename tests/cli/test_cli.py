@@ -12,7 +12,6 @@ and the problem, and no output file left behind (neither --out, --depth-out, --i
 *.tmp-* file). Good runs exit 0 and write well-formed PNG / .npy files.
 """
 
-import ast
 import json
 import math
 import os
@@ -23,6 +22,9 @@ import subprocess
 import sys
 import tempfile
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from file_formats import npy_header, tree  # noqa: E402
 
 BIN = None  # set in main()
 TIMEOUT_S = 120
@@ -96,18 +98,6 @@ def write_inputs(directory):
                 f.write(content)
 
 
-def tree(directory):
-    """Relative paths of everything under directory (directories end in '/')."""
-    found = set()
-    for root, dirs, files in os.walk(directory):
-        rel = os.path.relpath(root, directory)
-        for d in dirs:
-            found.add(os.path.normpath(os.path.join(rel, d)) + "/")
-        for f in files:
-            found.add(os.path.normpath(os.path.join(rel, f)))
-    return found
-
-
 # ---------------------------------------------------------------------------------------------
 # File format readers.
 
@@ -123,18 +113,11 @@ def png_size(path):
 
 
 def read_npy(path):
+    """(header, data offset, file bytes), so tests can check the data's alignment too."""
     with open(path, "rb") as f:
         data = f.read()
-    assert data[:6] == b"\x93NUMPY", "bad .npy magic"
-    major = data[6]
-    if major == 1:
-        (hlen,) = struct.unpack("<H", data[8:10])
-        start = 10
-    else:
-        (hlen,) = struct.unpack("<I", data[8:12])
-        start = 12
-    header = ast.literal_eval(data[start:start + hlen].decode("latin1"))
-    return header, start + hlen, data
+    header, offset = npy_header(data, path)
+    return header, offset, data
 
 
 # ---------------------------------------------------------------------------------------------
