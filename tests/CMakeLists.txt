@@ -29,6 +29,7 @@ endfunction()
 
 vkinsitu_vulkan_test(test_vk_core vk/test_vk_core.cpp)
 vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
+vkinsitu_vulkan_test(test_extremes render/test_extremes.cpp)
 
 add_subdirectory(io)
 add_subdirectory(composite)
