@@ -3,7 +3,9 @@
 #   1. format: clang-format finds nothing to change in the tracked C++ and GLSL;
 #   2. release build, all tests (Vulkan ones on lavapipe with the validation layer on);
 #   3. ASan+UBSan build, all tests again (our host code around lavapipe included) except the CLI
-#      test, which caps the address space to provoke out-of-memory and so cannot host ASan.
+#      test, which caps the address space to provoke out-of-memory and so cannot host ASan, and
+#      the mpirun test, whose OpenMPI/hwloc allocations LeakSanitizer reports as leaks (the
+#      in-process sort-last tests cover the same compositing code under the sanitizers).
 # GPU-only tests report themselves as skipped where no GPU is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,4 +23,4 @@ echo "== sanitizer build (ASan+UBSan)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVKINSITU_SANITIZE=ON \
   -DVKINSITU_CUDA=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 -E '^cli$'
+ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 -E '^(cli|mpi_render)$'
