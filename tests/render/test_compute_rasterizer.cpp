@@ -23,31 +23,9 @@ struct Scene {
   FrameRequest request;
 };
 
-FrameRequest request_for(const Particles& particles, uint32_t w, uint32_t h, View view) {
-  FrameRequest r;
-  r.width = w;
-  r.height = h;
-  r.camera = fit_view(view, particle_bounds(particles), w, h);
-  r.want_rgba = r.want_depth = r.want_ids = true;
-  return r;
-}
-
-Frame expect_matches_reference(const Scene& s, RasterOptions options = {}) {
-  ComputeRasterizer rasterizer(context(), options);
-  Frame frame = rasterizer.render(s.particles, s.request);
-  ReferenceImage reference = reference_render(s.particles, s.request);
-  Comparison c = compare(frame, reference);
-  std::printf("%s: %zu pixels, id mismatch %.5f%%, max relative depth error %.3g, rgb max %g\n",
-              s.name.c_str(), c.pixels, 100 * c.id_mismatch_fraction, c.max_relative_depth_error,
-              c.rgb_max_abs_error);
-  bool ok = c.id_mismatch_fraction < 1e-3 && c.max_relative_depth_error < 1e-5 &&
-            c.rgb_max_abs_error <= 2;
-  EXPECT_LT(c.id_mismatch_fraction, 1e-3) << s.name;
-  EXPECT_LT(c.max_relative_depth_error, 1e-5) << s.name;
-  EXPECT_LE(c.rgb_max_abs_error, 2) << s.name
-                                    << " (shading formulas are shared; only float "
-                                       "rounding may differ)";
-  if (!ok) ADD_FAILURE() << "images written to " << write_failure_images(s.name, frame, reference);
+Frame check_scene(const Scene& s, RasterOptions options = {}) {
+  Frame frame = ComputeRasterizer(context(), options).render(s.particles, s.request);
+  test::expect_matches_reference(s.name, frame, s.particles, s.request);
   return frame;
 }
 
@@ -63,9 +41,9 @@ TEST_F(ComputeRasterizerTest, RandomScenesMatchReference) {
                  Case{500, 42, 200, 90, View::Top}, Case{1500, 3, 61, 97, View::Side}}) {
     Particles p = random_particles(k.n, k.seed);
     Scene s{"random_" + std::to_string(k.n) + "_" + std::to_string(k.seed), p,
-            request_for(p, k.w, k.h, k.view)};
+            full_request(p, k.w, k.h, k.view)};
     s.request.style.color_by = ColorBy::Scalar;
-    expect_matches_reference(s);
+    check_scene(s);
   }
 }
 
@@ -73,25 +51,25 @@ TEST_F(ComputeRasterizerTest, CloseCameraWithSpheresAroundTheEye) {
   // The eye sits inside the cloud: spheres behind it, beside it (crossing the eye plane) and
   // containing it all occur, and wide footprints go through the large pass.
   Particles p = random_particles(800, 11);
-  Scene s{"close_camera", p, request_for(p, 120, 80, View::Iso)};
+  Scene s{"close_camera", p, full_request(p, 120, 80, View::Iso)};
   s.request.camera.eye = {0.5, 0.45, 0.52};
   s.request.camera.target = {0.9, 0.9, 0.6};
   s.request.camera.fov_y_deg = 75;
   s.request.style.color_by = ColorBy::Id;
-  expect_matches_reference(s);
+  check_scene(s);
 }
 
 TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {
   Particles p = lattice_particles(6, 5, 4);
   p.spheres.push_back({0.5, 0.5, 0.5, 0.3});  // one big sphere among small ones
   p.scalar.push_back(0.5);
-  Scene s{"lattice_paths", p, request_for(p, 101, 77, View::Iso)};
+  Scene s{"lattice_paths", p, full_request(p, 101, 77, View::Iso)};
   s.request.style.shading = Shading::Lambert;
   uint64_t large_counts[3], i = 0;
   for (uint32_t threshold : {0u, 400u, 1u << 30}) {
     RasterOptions options;
     options.large_threshold = threshold;  // all large, mixed, all small
-    large_counts[i++] = expect_matches_reference(s, options).counts.large;
+    large_counts[i++] = check_scene(s, options).counts.large;
   }
   EXPECT_EQ(large_counts[0], p.size());
   EXPECT_GT(large_counts[1], 0u);
@@ -102,7 +80,7 @@ TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {
 TEST_F(ComputeRasterizerTest, ComparisonDetectsAWrongImage) {
   // The reference comparison must be able to fail: move one visible sphere and compare.
   Particles p = lattice_particles(4, 4, 4);
-  FrameRequest r = request_for(p, 80, 80, View::Front);
+  FrameRequest r = full_request(p, 80, 80, View::Front);
   Frame frame = ComputeRasterizer(context()).render(p, r);
   Particles moved = p;
   moved.spheres[0].x += 0.05;
@@ -112,7 +90,7 @@ TEST_F(ComputeRasterizerTest, ComparisonDetectsAWrongImage) {
 
 TEST_F(ComputeRasterizerTest, InvalidParticlesAreSkippedAndCounted) {
   Particles p = random_particles(300, 5);
-  Scene clean{"invalid_clean", p, request_for(p, 64, 64, View::Iso)};
+  Scene clean{"invalid_clean", p, full_request(p, 64, 64, View::Iso)};
   ComputeRasterizer rasterizer(context());
   Frame before = rasterizer.render(clean.particles, clean.request);
   Particles dirty = p;
@@ -132,7 +110,7 @@ TEST_F(ComputeRasterizerTest, InvalidParticlesAreSkippedAndCounted) {
 
 TEST_F(ComputeRasterizerTest, RepeatedRendersAreBitIdentical) {
   Particles p = random_particles(5000, 9);
-  FrameRequest r = request_for(p, 96, 64, View::Iso);
+  FrameRequest r = full_request(p, 96, 64, View::Iso);
   ComputeRasterizer rasterizer(context());
   Frame a = rasterizer.render(p, r);
   Frame b = rasterizer.render(p, r);
@@ -143,7 +121,7 @@ TEST_F(ComputeRasterizerTest, RepeatedRendersAreBitIdentical) {
 
 TEST_F(ComputeRasterizerTest, EmptySceneIsBackground) {
   Particles p;
-  FrameRequest r = request_for(p, 16, 9, View::Iso);
+  FrameRequest r = full_request(p, 16, 9, View::Iso);
   r.style.background_rgba = 0xff010203u;
   Frame f = ComputeRasterizer(context()).render(p, r);
   EXPECT_EQ(f.counts.input, 0u);
@@ -155,7 +133,7 @@ TEST_F(ComputeRasterizerTest, EmptySceneIsBackground) {
 TEST_F(ComputeRasterizerTest, TooLargeImageIsRefusedWithTheLimit) {
   Particles p = random_particles(10, 1);
   ComputeRasterizer rasterizer(context());
-  FrameRequest r = request_for(p, 65536, 65536, View::Iso);
+  FrameRequest r = full_request(p, 65536, 65536, View::Iso);
   try {
     rasterizer.render(p, r);
     FAIL() << "expected UsageError";

@@ -24,33 +24,6 @@
 namespace vki::test {
 namespace {
 
-FrameRequest request_for(const Particles& particles, uint32_t w, uint32_t h,
-                         View view = View::Iso) {
-  FrameRequest r;
-  r.width = w;
-  r.height = h;
-  r.camera = fit_view(view, particle_bounds(particles), w, h);
-  r.want_rgba = r.want_depth = r.want_ids = true;
-  return r;
-}
-
-// The same tolerances as test_compute_rasterizer: ids < 0.1%, depth < 1e-5 relative, rgb <= 2.
-Comparison expect_matches_reference(const std::string& name, const Frame& frame,
-                                    const Particles& particles, const FrameRequest& request) {
-  ReferenceImage reference = reference_render(particles, request);
-  Comparison c = compare(frame, reference);
-  std::printf("%s: %zu pixels, id mismatch %.5f%%, max relative depth error %.3g, rgb max %g\n",
-              name.c_str(), c.pixels, 100 * c.id_mismatch_fraction, c.max_relative_depth_error,
-              c.rgb_max_abs_error);
-  bool ok = c.id_mismatch_fraction < 1e-3 && c.max_relative_depth_error < 1e-5 &&
-            c.rgb_max_abs_error <= 2;
-  EXPECT_LT(c.id_mismatch_fraction, 1e-3) << name;
-  EXPECT_LT(c.max_relative_depth_error, 1e-5) << name;
-  EXPECT_LE(c.rgb_max_abs_error, 2) << name;
-  if (!ok) ADD_FAILURE() << "images written to " << write_failure_images(name, frame, reference);
-  return c;
-}
-
 Frame render_and_compare(const std::string& name, const Particles& particles,
                          const FrameRequest& request) {
   Frame frame = ComputeRasterizer(context()).render(particles, request);
@@ -108,7 +81,7 @@ class ExtremesTest : public ValidatedTest {};
 TEST_F(ExtremesTest, FarFromTheOriginMatchesTheUntranslatedRender) {
   const uint32_t w = 128, h = 96;
   Particles p = random_particles(2000, 4);
-  FrameRequest base_request = request_for(p, w, h);
+  FrameRequest base_request = full_request(p, w, h);
   Frame base = render_and_compare("far_0", p, base_request);
   ASSERT_GT(drawn_pixels(base), base.ids.size() / 10);
   for (double t : {1e4, 1e6, 1e8}) {
@@ -128,7 +101,7 @@ TEST_F(ExtremesTest, FarFromTheOriginMatchesTheUntranslatedRender) {
 TEST_F(ExtremesTest, Float32InputFarFromTheOriginDegradationIsReported) {
   const uint32_t w = 128, h = 96;
   Particles p = random_particles(2000, 4);
-  Frame base = ComputeRasterizer(context()).render(p, request_for(p, w, h));
+  Frame base = ComputeRasterizer(context()).render(p, full_request(p, w, h));
   Particles q = translated(p, glm::dvec3(1.0, 0.93, 1.07) * 1e6);
   for (Sphere& s : q.spheres) {
     s.x = static_cast<float>(s.x);
@@ -137,7 +110,7 @@ TEST_F(ExtremesTest, Float32InputFarFromTheOriginDegradationIsReported) {
     s.radius = static_cast<float>(s.radius);
   }
   q.input_was_float32 = true;
-  Frame f = ComputeRasterizer(context()).render(q, request_for(q, w, h));
+  Frame f = ComputeRasterizer(context()).render(q, full_request(q, w, h));
   double mismatch = id_mismatch(f, base);
   std::printf("float32 input at 1e6: id mismatch vs untranslated double render %.3f%%\n",
               100 * mismatch);
@@ -248,7 +221,7 @@ TEST_F(ExtremesTest, SpheresCrossingTheEyePlaneMatchReference) {
 
 TEST_F(ExtremesTest, EmptySceneIsBackground) {
   Particles p;
-  FrameRequest r = request_for(p, 33, 17);
+  FrameRequest r = full_request(p, 33, 17);
   Frame f = ComputeRasterizer(context()).render(p, r);
   EXPECT_EQ(f.counts.input, 0u);
   EXPECT_EQ(f.counts.in_view(), 0u);
@@ -260,7 +233,7 @@ TEST_F(ExtremesTest, EmptySceneIsBackground) {
 TEST_F(ExtremesTest, OneParticleMatchesReference) {
   Particles p;
   p.spheres.push_back({0.3, 0.6, 0.2, 0.1});
-  FrameRequest r = request_for(p, 80, 60);
+  FrameRequest r = full_request(p, 80, 60);
   Frame f = render_and_compare("one_particle", p, r);
   EXPECT_GT(drawn_pixels(f), 100u);
   EXPECT_EQ(f.counts.in_view(), 1u);
@@ -269,7 +242,7 @@ TEST_F(ExtremesTest, OneParticleMatchesReference) {
 TEST_F(ExtremesTest, CoincidentParticlesAreDeterministicAndTheSmallestIndexWins) {
   Particles p;
   p.spheres.assign(1000, Sphere{0.4, 0.5, 0.6, 0.2});
-  FrameRequest r = request_for(p, 64, 64);
+  FrameRequest r = full_request(p, 64, 64);
   r.style.color_by = ColorBy::Id;
   ComputeRasterizer rasterizer(context());
   Frame a = rasterizer.render(p, r);
@@ -322,7 +295,7 @@ TEST_F(ExtremesTest, InvalidValuesAreSkippedAndLeaveTheImageUnchanged) {
   // global_index keeps the clean ids, so the ID images must be equal as they are.
   for (int64_t c : clean_index) dirty.global_index.push_back(c < 0 ? 0xfffffffeu : uint32_t(c));
 
-  FrameRequest r = request_for(clean, 96, 72);
+  FrameRequest r = full_request(clean, 96, 72);
   ComputeRasterizer rasterizer(context());
   Frame before = rasterizer.render(clean, r);
   Frame after = rasterizer.render(dirty, r);
@@ -355,7 +328,7 @@ TEST_F(ExtremesTest, TinyImagesMatchReference) {
   for (Size s : {Size{1, 1}, Size{2, 1}, Size{1, 2}, Size{3, 1}, Size{1, 3}}) {
     for (uint64_t seed : {1, 2, 3}) {
       Particles p = random_particles(300, seed);
-      FrameRequest r = request_for(p, s.w, s.h, seed == 2 ? View::Front : View::Iso);
+      FrameRequest r = full_request(p, s.w, s.h, seed == 2 ? View::Front : View::Iso);
       r.style.color_by = ColorBy::Scalar;
       Frame f = ComputeRasterizer(context()).render(p, r);
       ASSERT_EQ(f.ids.size(), size_t{s.w} * s.h);
@@ -377,7 +350,7 @@ TEST_F(ExtremesTest, OddLargeImageMatchesReference) {
   // test_compute_rasterizer holds on every non-grazing pixel (sqrt(disc) >= 0.01 r, the ray at
   // least ~1.4% of the radius inside the tangent), and all pixels stay within 1e-4.
   Particles p = random_particles(40, 21);
-  FrameRequest r = request_for(p, 1023, 767);
+  FrameRequest r = full_request(p, 1023, 767);
   r.style.color_by = ColorBy::Scalar;
   Frame f = ComputeRasterizer(context()).render(p, r);
   ReferenceImage ref = reference_render(p, r);
@@ -422,7 +395,7 @@ TEST_F(ExtremesTest, OddLargeImageMatchesReference) {
 TEST_F(ExtremesTest, TooLargeImageIsRefusedWithTheLimit) {
   Particles p = random_particles(10, 1);
   ComputeRasterizer rasterizer(context());
-  FrameRequest r = request_for(p, 65536, 65536);
+  FrameRequest r = full_request(p, 65536, 65536);
   try {
     rasterizer.render(p, r);
     FAIL() << "expected UsageError";
@@ -433,7 +406,7 @@ TEST_F(ExtremesTest, TooLargeImageIsRefusedWithTheLimit) {
         << e.what();
   }
   // The rasterizer stays usable after the refusal.
-  Frame f = rasterizer.render(p, request_for(p, 16, 16));
+  Frame f = rasterizer.render(p, full_request(p, 16, 16));
   EXPECT_EQ(f.ids.size(), 256u);
 }
 
@@ -441,7 +414,7 @@ TEST_F(ExtremesTest, TooLargeImageIsRefusedWithTheLimit) {
 
 TEST_F(ExtremesTest, RepeatedRendersAreBitIdentical) {
   Particles p = random_particles(20000, 8);
-  FrameRequest r = request_for(p, 200, 150);
+  FrameRequest r = full_request(p, 200, 150);
   r.style.color_by = ColorBy::Scalar;
   ComputeRasterizer rasterizer(context());
   Frame first = rasterizer.render(p, r);

@@ -1,5 +1,7 @@
 #include "tests/support/image_compare.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -30,6 +32,33 @@ Comparison compare(const Frame& frame, const ReferenceImage& reference) {
       }
   }
   c.id_mismatch_fraction = c.pixels ? double(mismatched) / c.pixels : 0;
+  return c;
+}
+
+FrameRequest full_request(const Particles& particles, uint32_t width, uint32_t height, View view) {
+  FrameRequest r;
+  r.width = width;
+  r.height = height;
+  r.camera = fit_view(view, particle_bounds(particles), width, height);
+  r.want_rgba = r.want_depth = r.want_ids = true;
+  return r;
+}
+
+Comparison expect_matches_reference(const std::string& name, const Frame& frame,
+                                    const Particles& particles, const FrameRequest& request) {
+  ReferenceImage reference = reference_render(particles, request);
+  Comparison c = compare(frame, reference);
+  std::printf("%s: %zu pixels, id mismatch %.5f%%, max relative depth error %.3g, rgb max %g\n",
+              name.c_str(), c.pixels, 100 * c.id_mismatch_fraction, c.max_relative_depth_error,
+              c.rgb_max_abs_error);
+  bool ok = c.id_mismatch_fraction < 1e-3 && c.max_relative_depth_error < 1e-5 &&
+            c.rgb_max_abs_error <= 2;
+  EXPECT_LT(c.id_mismatch_fraction, 1e-3) << name;
+  EXPECT_LT(c.max_relative_depth_error, 1e-5) << name;
+  EXPECT_LE(c.rgb_max_abs_error, 2) << name
+                                    << " (shading formulas are shared; only float "
+                                       "rounding may differ)";
+  if (!ok) ADD_FAILURE() << "images written to " << write_failure_images(name, frame, reference);
   return c;
 }
 

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "io/particles.hpp"
 #include "render/frame.hpp"
 #include "tests/reference/ray_caster.hpp"
 
@@ -18,6 +19,16 @@ struct Comparison {
 };
 
 Comparison compare(const Frame& frame, const ReferenceImage& reference);
+
+// A request for every output (RGBA, depth, IDs) with the camera fitted to the particles.
+FrameRequest full_request(const Particles& particles, uint32_t width, uint32_t height,
+                          View view = View::Iso);
+
+// Compares `frame` with the reference render of `particles` under the tolerances (IDs
+// differ in < 0.1% of pixels, depth < 1e-5 relative where IDs agree, RGB within 2), prints the
+// measured values, and on failure writes the images. Returns the comparison.
+Comparison expect_matches_reference(const std::string& name, const Frame& frame,
+                                    const Particles& particles, const FrameRequest& request);
 
 // Writes the three images for `name`; returns the folder they went to.
 std::string write_failure_images(const std::string& name, const Frame& frame,
