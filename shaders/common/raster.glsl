@@ -106,7 +106,7 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
     vec3 base = base_color(p.color_by, p.uniform_rgba, global, s, p.scalar_min, p.scalar_inv_range);
     vec3 offset = t * d - c;
     float len = length(offset);
-    vec3 normal = len > 0.0 ? offset / len : -d;
+    vec3 normal = len > 0.0 && normal_resolvable(r, length(c)) ? offset / len : -d;
     payload = pack_rgba8(shade(p.shading, base, normal, d));
   }
   uint64_t key = depth | payload;

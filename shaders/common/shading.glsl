@@ -56,6 +56,14 @@ VKI_FN vec3 base_color(uint color_by, uint uniform_rgba, uint index, float scala
 // (x right, y up, z forward), towards the light.
 VKI_FN vec3 light_direction() { return normalize(vec3(-0.35f, 0.55f, -0.76f)); }
 
+// Whether a sphere is large enough, relative to its distance from the eye, for float32 to
+// resolve its surface normal: below 1e-5 of the distance the hit point's rounding error
+// (~1e-7 of the distance) is a visible fraction of the radius, so tiny spheres are lit as if
+// facing the viewer instead — the same rule on the GPU and in the reference.
+VKI_FN bool normal_resolvable(float radius, float center_distance) {
+  return radius >= 1.0e-5f * center_distance;
+}
+
 // normal: unit outward surface normal, view: unit direction from the eye to the hit point,
 // both in camera space.
 VKI_FN vec3 shade(uint shading, vec3 base, vec3 normal, vec3 view) {

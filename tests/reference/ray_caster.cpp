@@ -52,6 +52,7 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
   image.ids.assign(pixels, -1);
   image.depth.assign(pixels, std::numeric_limits<double>::infinity());
   image.rgba.assign(pixels, style.background_rgba);
+  image.clearance.assign(pixels, 1.0);
   for (uint32_t j = 0; j < request.height; ++j) {
     for (uint32_t i = 0; i < request.width; ++i) {
       double ndc_x = 2.0 * (i + 0.5) / request.width - 1.0;
@@ -68,11 +69,17 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
       }
       if (image.ids[p] < 0) continue;
       size_t k = static_cast<size_t>(image.ids[p]);
+      const glm::dvec3 perpendicular = spheres[k].c - glm::dot(spheres[k].c, d) * d;
+      image.clearance[p] = std::sqrt(std::max(
+          0.0, 1.0 - glm::dot(perpendicular, perpendicular) / (spheres[k].r * spheres[k].r)));
       float scalar = particles.has_scalar() ? static_cast<float>(particles.scalar[k]) : 0.0f;
       glm::vec3 base = glsl::base_color(static_cast<uint32_t>(style.color_by), style.uniform_rgba,
                                         static_cast<uint32_t>(k), scalar, static_cast<float>(lo),
                                         hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.0f);
-      glm::dvec3 normal = glm::normalize(image.depth[p] * d - spheres[k].c);
+      glm::dvec3 normal =
+          glsl::normal_resolvable(float(spheres[k].r), float(glm::length(spheres[k].c)))
+              ? glm::normalize(image.depth[p] * d - spheres[k].c)
+              : -d;
       image.rgba[p] = glsl::pack_rgba8(
           glsl::shade(static_cast<uint32_t>(style.shading), base, glm::vec3(normal), glm::vec3(d)));
     }

@@ -17,6 +17,9 @@ struct ReferenceImage {
   std::vector<int64_t> ids;   // -1 for background
   std::vector<double> depth;  // +inf for background
   std::vector<uint32_t> rgba;
+  // sqrt(disc) / r of the visible hit: 1 where the ray meets the sphere head-on, near 0 where it
+  // grazes the silhouette (and the entry distance is ill-conditioned in float32); 1 on background.
+  std::vector<double> clearance;
 };
 
 ReferenceImage reference_render(const Particles& particles, const FrameRequest& request);

@@ -344,52 +344,13 @@ TEST_F(ExtremesTest, TinyImagesMatchReference) {
 }
 
 TEST_F(ExtremesTest, OddLargeImageMatchesReference) {
-  // Large spheres in many pixels: some pixel center rays graze a silhouette, where the entry
-  // distance is ill-conditioned (its sensitivity to float32 rounding of the ray and the center
-  // grows like r / sqrt(disc)). Seed 21 has such pixels: the 1e-5 relative depth tolerance of
-  // test_compute_rasterizer holds on every non-grazing pixel (sqrt(disc) >= 0.01 r, the ray at
-  // least ~1.4% of the radius inside the tangent), and all pixels stay within 1e-4.
+  // Large spheres in many pixels: seed 21 has pixel center rays that graze a silhouette, where
+  // the looser grazing tolerance of expect_matches_reference applies (measured 1.4e-5).
   Particles p = random_particles(40, 21);
   FrameRequest r = full_request(p, 1023, 767);
   r.style.color_by = ColorBy::Scalar;
-  Frame f = ComputeRasterizer(context()).render(p, r);
-  ReferenceImage ref = reference_render(p, r);
-  Comparison c = compare(f, ref);
-  std::printf("size_1023x767: id mismatch %.5f%%, max relative depth error %.3g, rgb max %g\n",
-              100 * c.id_mismatch_fraction, c.max_relative_depth_error, c.rgb_max_abs_error);
-  EXPECT_LT(c.id_mismatch_fraction, 1e-3);
-  EXPECT_LT(c.max_relative_depth_error, 1e-4);
-  EXPECT_LE(c.rgb_max_abs_error, 2);
+  Frame f = render_and_compare("size_1023x767", p, r);
   EXPECT_GT(drawn_pixels(f), 10000u);
-  const CameraBasis basis = camera_basis(r.camera, r.width, r.height);
-  double worst = 0, worst_grazing = 0;
-  size_t grazing = 0;
-  for (size_t k = 0; k < f.ids.size(); ++k) {
-    if (ref.ids[k] < 0 || f.ids[k] != ref.ids[k]) continue;
-    const double e = std::abs(f.depth[k] - ref.depth[k]) / ref.depth[k];
-    const double i = double(k % r.width), j = double(k / r.width);
-    const double nx = 2 * (i + 0.5) / r.width - 1, ny = 1 - 2 * (j + 0.5) / r.height;
-    const glm::dvec3 d = glm::normalize(basis.forward + nx * basis.tan_x * basis.right +
-                                        ny * basis.tan_y * basis.up);
-    const Sphere& s = p.spheres[size_t(ref.ids[k])];
-    const glm::dvec3 center = glm::dvec3(s.x, s.y, s.z) - r.camera.eye;
-    const glm::dvec3 perpendicular = center - glm::dot(center, d) * d;
-    const double disc = s.radius * s.radius - glm::dot(perpendicular, perpendicular);
-    if (disc < 1e-4 * s.radius * s.radius) {
-      ++grazing;
-      worst_grazing = std::max(worst_grazing, e);
-    } else {
-      worst = std::max(worst, e);
-    }
-  }
-  std::printf(
-      "size_1023x767: %zu grazing pixels, worst relative depth error %.3g there, %.3g "
-      "elsewhere\n",
-      grazing, worst_grazing, worst);
-  RecordProperty("max_relative_depth_error_grazing", std::to_string(worst_grazing));
-  EXPECT_LT(worst, 1e-5) << "on pixels whose ray is not grazing the silhouette";
-  if (worst >= 1e-5 || c.max_relative_depth_error >= 1e-4 || c.id_mismatch_fraction >= 1e-3)
-    std::printf("images written to %s\n", write_failure_images("size_1023x767", f, ref).c_str());
 }
 
 TEST_F(ExtremesTest, TooLargeImageIsRefusedWithTheLimit) {

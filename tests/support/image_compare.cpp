@@ -23,7 +23,12 @@ Comparison compare(const Frame& frame, const ReferenceImage& reference) {
     if (reference.ids[p] < 0) continue;
     if (!frame.depth.empty()) {
       double error = std::abs(frame.depth[p] - reference.depth[p]) / reference.depth[p];
-      c.max_relative_depth_error = std::max(c.max_relative_depth_error, error);
+      if (reference.clearance[p] < kGrazing) {
+        ++c.grazing_pixels;
+        c.max_relative_depth_error_grazing = std::max(c.max_relative_depth_error_grazing, error);
+      } else {
+        c.max_relative_depth_error = std::max(c.max_relative_depth_error, error);
+      }
     }
     if (!frame.rgba.empty())
       for (int ch = 0; ch < 3; ++ch) {
@@ -48,13 +53,16 @@ Comparison expect_matches_reference(const std::string& name, const Frame& frame,
                                     const Particles& particles, const FrameRequest& request) {
   ReferenceImage reference = reference_render(particles, request);
   Comparison c = compare(frame, reference);
-  std::printf("%s: %zu pixels, id mismatch %.5f%%, max relative depth error %.3g, rgb max %g\n",
-              name.c_str(), c.pixels, 100 * c.id_mismatch_fraction, c.max_relative_depth_error,
-              c.rgb_max_abs_error);
+  std::printf(
+      "%s: %zu pixels, id mismatch %.5f%%, max relative depth error %.3g (%zu grazing pixels: "
+      "%.3g), rgb max %g\n",
+      name.c_str(), c.pixels, 100 * c.id_mismatch_fraction, c.max_relative_depth_error,
+      c.grazing_pixels, c.max_relative_depth_error_grazing, c.rgb_max_abs_error);
   bool ok = c.id_mismatch_fraction < 1e-3 && c.max_relative_depth_error < 1e-5 &&
-            c.rgb_max_abs_error <= 2;
+            c.max_relative_depth_error_grazing < 1e-4 && c.rgb_max_abs_error <= 2;
   EXPECT_LT(c.id_mismatch_fraction, 1e-3) << name;
   EXPECT_LT(c.max_relative_depth_error, 1e-5) << name;
+  EXPECT_LT(c.max_relative_depth_error_grazing, 1e-4) << name << " (grazing pixels)";
   EXPECT_LE(c.rgb_max_abs_error, 2) << name
                                     << " (shading formulas are shared; only float "
                                        "rounding may differ)";

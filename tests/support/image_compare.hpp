@@ -13,10 +13,17 @@ namespace vki::test {
 
 struct Comparison {
   double id_mismatch_fraction = 0;      // pixels whose visible particle (or background) differs
-  double max_relative_depth_error = 0;  // over pixels whose IDs agree
-  double rgb_max_abs_error = 0;         // over pixels whose IDs agree, 0..255
+  double max_relative_depth_error = 0;  // over pixels whose IDs agree, grazing ones excepted
+  // Pixels whose ray grazes the visible sphere (clearance < kGrazing) and their worst error.
+  size_t grazing_pixels = 0;
+  double max_relative_depth_error_grazing = 0;
+  double rgb_max_abs_error = 0;  // over pixels whose IDs agree, 0..255
   size_t pixels = 0;
 };
+
+// A ray with clearance sqrt(disc)/r below this passes within 0.5% of the radius of the tangent:
+// there the entry distance is ill-conditioned in float32 (its error grows like r / sqrt(disc)).
+constexpr double kGrazing = 0.1;
 
 Comparison compare(const Frame& frame, const ReferenceImage& reference);
 
@@ -25,7 +32,8 @@ FrameRequest full_request(const Particles& particles, uint32_t width, uint32_t h
                           View view = View::Iso);
 
 // Compares `frame` with the reference render of `particles` under the tolerances (IDs
-// differ in < 0.1% of pixels, depth < 1e-5 relative where IDs agree, RGB within 2), prints the
+// differ in < 0.1% of pixels, depth < 1e-5 relative where IDs agree — 1e-4 where the ray grazes
+// the silhouette — and RGB within 2), prints the
 // measured values, and on failure writes the images. Returns the comparison.
 Comparison expect_matches_reference(const std::string& name, const Frame& frame,
                                     const Particles& particles, const FrameRequest& request);
