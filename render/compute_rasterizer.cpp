@@ -162,8 +162,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.scalar_inv_range =
       scalar_hi > scalar_lo ? static_cast<float>(1.0 / (scalar_hi - scalar_lo)) : 0.0f;
   p.large_threshold = options_.large_threshold;
-  p.index_offset = 0;
-  p.large_groups = options_.large_groups;
   std::memcpy(params_.mapped(), &p, sizeof p);
 
   vk::Timestamps timestamps(context_, 2);

@@ -97,7 +97,7 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
   // Early depth test before shading: keys only decrease, so a stale read costs at most an
   // unneeded atomic, never a wrong pixel.
   if (depth > row.k[pixel]) return;
-  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : index + p.index_offset;
+  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : index;
   uint payload;
   if (p.payload == kPayloadId) {
     payload = global;

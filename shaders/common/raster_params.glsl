@@ -12,7 +12,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
 #endif
   uint64_t spheres;     // vec4 per particle: x, y, z relative to `origin`, radius
   uint64_t scalars;     // float per particle, or 0
-  uint64_t ids;         // uint global index per particle, or 0 (then index + index_offset)
+  uint64_t ids;         // uint global index per particle, or 0 (then the index itself)
   uint64_t keys;        // uint64 per pixel, row-major, row 0 at the top
   uint64_t large_list;  // uint count, then particle indices for the large-footprint pass
   uint64_t counters;    // RasterCounters
@@ -32,8 +32,6 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   float scalar_min;
   float scalar_inv_range;
   uint large_threshold;  // footprints of more pixels than this go to the large pass
-  uint index_offset;     // added to local indices for ID payloads (global numbering)
-  uint large_groups;     // workgroups of the large pass
 };
 
 // Counters the passes accumulate, read back for the frame statistics.
