@@ -1,0 +1,1 @@
+# examples: filled in by its issue (see docs/architecture.md).

@@ -1,0 +1,1 @@
+# tests/dem: filled in by its issue (see docs/architecture.md).

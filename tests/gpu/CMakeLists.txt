@@ -1,0 +1,1 @@
+# tests/gpu: filled in by its issue (see docs/architecture.md).

@@ -1,0 +1,1 @@
+# tests/insitu: filled in by its issue (see docs/architecture.md).
