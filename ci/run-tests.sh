@@ -23,4 +23,8 @@ echo "== sanitizer build (ASan+UBSan)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVKINSITU_SANITIZE=ON \
   -DVKINSITU_CUDA=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 -E '^(cli|mpi_render)$'
+# Left out under the sanitizers: tests that drive subprocesses through mpirun (LeakSanitizer
+# flags OpenMPI's own allocations), the CLI test (it runs the tool as a subprocess), and the
+# out-of-tree install test (a sanitized library cannot link into an unsanitized example).
+ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
+  -E '^(cli|mpi_render|dem_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'

@@ -1,1 +1,28 @@
-# tests/insitu: filled in by its issue (see docs/architecture.md).
+# Tests of the in situ API: the C API contract (bad calls, config files, bit-identical images),
+# the examples in the tree and under mpirun, and the installed package used out of tree.
+vkinsitu_vulkan_test(test_c_api test_c_api.cpp)
+target_link_libraries(test_c_api PRIVATE vkinsitu_insitu)
+
+set(_env VKINSITU_VALIDATION=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/example_output)
+add_test(NAME insitu_c_example COMMAND ${CMAKE_COMMAND} -E env ${_env}
+         sh -c "mkdir -p ${_out}/c && $<TARGET_FILE:c_example> ${_out}/c")
+add_test(NAME insitu_cpp_example COMMAND ${CMAKE_COMMAND} -E env ${_env}
+         sh -c "mkdir -p ${_out}/cpp && $<TARGET_FILE:cpp_example> ${_out}/cpp")
+set_tests_properties(insitu_c_example insitu_cpp_example PROPERTIES LABELS vulkan TIMEOUT 120)
+
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
+if(VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME insitu_mpi_c_example COMMAND ${CMAKE_COMMAND} -E env ${_env}
+           sh -c "mkdir -p ${_out}/mpi && ${MPIEXEC_EXECUTABLE} -np 3 --oversubscribe \
+$<TARGET_FILE:c_example> ${_out}/mpi")
+  set_tests_properties(insitu_mpi_c_example PROPERTIES LABELS "vulkan;mpi" TIMEOUT 180)
+endif()
+
+# Install into a prefix inside the build tree, then build examples/ against it with CMake
+# (find_package) and c_example.c with pkg-config, and run both.
+add_test(NAME insitu_install_out_of_tree
+         COMMAND ${CMAKE_COMMAND} -E env ${_env}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/install_out_of_tree.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/out_of_tree)
+set_tests_properties(insitu_install_out_of_tree PROPERTIES LABELS vulkan TIMEOUT 600)

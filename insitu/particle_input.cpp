@@ -1,0 +1,161 @@
+#include "insitu/particle_input.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "insitu/api_error.hpp"
+
+namespace vki::insitu {
+namespace {
+
+constexpr const char* kNoCudaYet =
+    "CUDA device memory needs the CUDA interop (cuda_interop/), which this build of vkinsitu "
+    "does not have yet; use VKI_MEMORY_HOST";
+
+// Enum members of the caller's struct, read as the int a C caller may have stored.
+template <class Enum>
+int raw(const Enum& field) {
+  static_assert(sizeof(Enum) == sizeof(int));
+  int value = 0;
+  std::memcpy(&value, &field, sizeof value);
+  return value;
+}
+
+size_t element_size(int type) { return type == VKI_FLOAT32 ? sizeof(float) : sizeof(double); }
+
+void fail(const std::string& message) { throw ApiError(VKI_ERROR_INVALID_ARGUMENT, message); }
+
+bool present(const vki_array& a) { return a.data != nullptr || raw(a.type) != VKI_TYPE_NONE; }
+
+// `elements`: how many values one particle's entry holds (3 for xyz).
+void check_array(const char* name, const vki_array& a, uint64_t count, size_t elements) {
+  const int type = raw(a.type);
+  if (type != VKI_FLOAT32 && type != VKI_FLOAT64)
+    fail(std::string("particles.") + name + ".type: expected VKI_FLOAT32 or VKI_FLOAT64, got " +
+         std::to_string(type));
+  if (count == 0) return;
+  if (a.data == nullptr) fail(std::string("particles.") + name + ".data is NULL");
+  const size_t entry = elements * element_size(type);
+  if (a.stride != 0 && a.stride < entry)
+    fail(std::string("particles.") + name + ".stride " + std::to_string(a.stride) +
+         " is smaller than one entry (" + std::to_string(entry) + " bytes; 0 means packed)");
+  const size_t stride = a.stride ? a.stride : entry;
+  if ((count - 1) > (std::numeric_limits<uint64_t>::max() - entry) / stride)
+    fail(std::string("particles.") + name + ": count x stride overflows the address space");
+}
+
+template <class T>
+void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t count,
+                    double Sphere::*field, std::vector<Sphere>& out) {
+  const std::byte* p = static_cast<const std::byte*>(a.data) + offset;
+  const size_t stride = a.stride ? a.stride : packed;
+  for (uint64_t i = 0; i < count; ++i, p += stride) {
+    T value;
+    std::memcpy(&value, p, sizeof value);
+    out[i].*field = static_cast<double>(value);
+  }
+}
+
+void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
+               double Sphere::*field, std::vector<Sphere>& out) {
+  const size_t size = element_size(raw(a.type));
+  if (raw(a.type) == VKI_FLOAT32)
+    read_component<float>(a, component * size, elements * size, count, field, out);
+  else
+    read_component<double>(a, component * size, elements * size, count, field, out);
+}
+
+}  // namespace
+
+void check_arrays(const vki_particle_arrays& p) {
+  const int memory = raw(p.memory);
+  if (memory == VKI_MEMORY_CUDA) throw ApiError(VKI_ERROR_UNSUPPORTED, kNoCudaYet);
+  if (memory != VKI_MEMORY_HOST)
+    fail("particles.memory: expected VKI_MEMORY_HOST or VKI_MEMORY_CUDA, got " +
+         std::to_string(memory));
+  if (p.count > std::numeric_limits<uint32_t>::max())
+    fail("particles.count " + std::to_string(p.count) + " exceeds 2^32 - 1 particles a rank");
+  const bool soa = present(p.x) || present(p.y) || present(p.z);
+  if (soa && present(p.xyz)) fail("particles: give x, y, z or xyz, not both");
+  if (soa) {
+    check_array("x", p.x, p.count, 1);
+    check_array("y", p.y, p.count, 1);
+    check_array("z", p.z, p.count, 1);
+  } else if (present(p.xyz) || p.count > 0) {
+    check_array("xyz", p.xyz, p.count, 3);
+  }
+  if (present(p.radius))
+    check_array("radius", p.radius, p.count, 1);
+  else if (p.count > 0 && !(std::isfinite(p.constant_radius) && p.constant_radius > 0))
+    fail("particles: radius.data is NULL and constant_radius (" +
+         std::to_string(p.constant_radius) + ") is not a positive finite number");
+  if (present(p.scalar)) check_array("scalar", p.scalar, p.count, 1);
+}
+
+void read_particles(const vki_particle_arrays& p, Particles& out) {
+  const uint64_t n = p.count;
+  out.spheres.resize(n);
+  out.global_index.clear();
+  out.source = "the attached particles";
+  if (n == 0) {
+    out.scalar.clear();
+    return;
+  }
+  out.input_was_float32 = raw((present(p.xyz) ? p.xyz : p.x).type) == VKI_FLOAT32;
+  if (present(p.xyz)) {
+    read_into(p.xyz, 0, 3, n, &Sphere::x, out.spheres);
+    read_into(p.xyz, 1, 3, n, &Sphere::y, out.spheres);
+    read_into(p.xyz, 2, 3, n, &Sphere::z, out.spheres);
+  } else {
+    read_into(p.x, 0, 1, n, &Sphere::x, out.spheres);
+    read_into(p.y, 0, 1, n, &Sphere::y, out.spheres);
+    read_into(p.z, 0, 1, n, &Sphere::z, out.spheres);
+  }
+  if (present(p.radius)) {
+    read_into(p.radius, 0, 1, n, &Sphere::radius, out.spheres);
+  } else {
+    for (Sphere& s : out.spheres) s.radius = p.constant_radius;
+  }
+  out.scalar.clear();
+  if (!present(p.scalar)) return;
+  // The scalar goes through a Sphere field too, so every type and stride reads one way.
+  std::vector<Sphere> scalar(n);
+  read_into(p.scalar, 0, 1, n, &Sphere::x, scalar);
+  out.scalar.resize(n);
+  for (uint64_t i = 0; i < n; ++i) out.scalar[i] = scalar[i].x;
+}
+
+ParticleBuffers::ParticleBuffers(uint64_t count, int type, int layout, int memory,
+                                 bool with_scalar) {
+  if (memory == VKI_MEMORY_CUDA) throw ApiError(VKI_ERROR_UNSUPPORTED, kNoCudaYet);
+  if (memory != VKI_MEMORY_HOST)
+    fail("vki_allocate_particles: memory must be VKI_MEMORY_HOST or VKI_MEMORY_CUDA, got " +
+         std::to_string(memory));
+  if (type != VKI_FLOAT32 && type != VKI_FLOAT64)
+    fail("vki_allocate_particles: type must be VKI_FLOAT32 or VKI_FLOAT64, got " +
+         std::to_string(type));
+  if (layout != VKI_LAYOUT_SOA && layout != VKI_LAYOUT_AOS)
+    fail("vki_allocate_particles: layout must be VKI_LAYOUT_SOA or VKI_LAYOUT_AOS, got " +
+         std::to_string(layout));
+  if (count == 0) fail("vki_allocate_particles: count must be at least 1");
+  if (count > std::numeric_limits<uint32_t>::max())
+    fail("vki_allocate_particles: count " + std::to_string(count) + " exceeds 2^32 - 1");
+  const size_t components = with_scalar ? 5 : 4, size = element_size(type);
+  storage_.resize((count * components * size + sizeof(double) - 1) / sizeof(double));
+  std::byte* base = reinterpret_cast<std::byte*>(storage_.data());
+  // AoS: component c of particle i at base + (i * components + c) * size.
+  // SoA: component c's array starts at base + c * count * size.
+  const size_t step = layout == VKI_LAYOUT_AOS ? size : count * size;
+  pointers_.stride = layout == VKI_LAYOUT_AOS ? components * size : size;
+  void** slots[] = {&pointers_.x, &pointers_.y, &pointers_.z, &pointers_.radius, &pointers_.scalar};
+  vki_array* arrays[] = {&arrays_.x, &arrays_.y, &arrays_.z, &arrays_.radius, &arrays_.scalar};
+  for (size_t c = 0; c < components; ++c) {
+    *slots[c] = base + c * step;
+    *arrays[c] = {base + c * step, static_cast<vki_type>(type), pointers_.stride};
+  }
+  arrays_.count = count;
+  arrays_.memory = VKI_MEMORY_HOST;
+}
+
+}  // namespace vki::insitu

@@ -1,0 +1,52 @@
+#include "insitu/scene_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <glm/common.hpp>
+
+#include "render/style.hpp"
+#include "util/error.hpp"
+
+namespace vki::insitu {
+
+SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine) {
+  const Bounds b = particle_bounds(mine);
+  auto [lo, hi] = mine.has_scalar() ? scalar_range(RenderStyle{}, mine)
+                                    : std::pair{double(INFINITY), double(-INFINITY)};
+  // 'vote': '-' abstains (no particles), '1' has a scalar, '0' has none. %a is exact.
+  char text[400];
+  std::snprintf(text, sizeof text, "%llu %c %d %a %a %a %a %a %a %a %a",
+                (unsigned long long)mine.size(),
+                mine.size() == 0 ? '-' : (mine.has_scalar() ? '1' : '0'), b.empty ? 1 : 0, b.lo.x,
+                b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z, lo, hi);
+  SceneSummary s;
+  s.scalar = {INFINITY, -INFINITY};
+  bool voted = false, all = true;
+  const std::vector<std::string> ranks = transport.all_gather(text);
+  for (size_t r = 0; r < ranks.size(); ++r) {
+    unsigned long long count = 0;
+    char vote = '-';
+    int empty = 1;
+    Bounds rb;
+    double rlo = 0, rhi = 0;
+    const int fields =
+        std::sscanf(ranks[r].c_str(), "%llu %c %d %la %la %la %la %la %la %la %la", &count, &vote,
+                    &empty, &rb.lo.x, &rb.lo.y, &rb.lo.z, &rb.hi.x, &rb.hi.y, &rb.hi.z, &rlo, &rhi);
+    VKI_REQUIRE(fields == 11, Error, "malformed scene summary from rank " << r);
+    if (r < size_t(transport.rank())) s.first_index += count;
+    s.total += count;
+    if (vote != '-') {
+      voted = true;
+      all = all && vote == '1';
+    }
+    s.scalar = {std::min(s.scalar.first, rlo), std::max(s.scalar.second, rhi)};
+    if (empty) continue;
+    s.bounds.lo = s.bounds.empty ? rb.lo : glm::min(s.bounds.lo, rb.lo);
+    s.bounds.hi = s.bounds.empty ? rb.hi : glm::max(s.bounds.hi, rb.hi);
+    s.bounds.empty = false;
+  }
+  s.all_have_scalar = voted && all;
+  return s;
+}
+
+}  // namespace vki::insitu

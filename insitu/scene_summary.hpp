@@ -1,0 +1,27 @@
+// What every rank must know about the whole scene before a frame, gathered in one collective:
+// the bounds of all particles (for the auto view), whether every rank holding particles has a
+// scalar (for colour "auto"), the scalar range over all ranks, and where this rank's particles
+// start in the global numbering (ID colours must not depend on the split).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+
+#include "composite/transport.hpp"
+#include "io/particles.hpp"
+#include "render/camera.hpp"
+
+namespace vki::insitu {
+
+struct SceneSummary {
+  Bounds bounds;                     // empty when no rank holds a valid particle
+  bool all_have_scalar = false;      // ranks without particles abstain; false if all abstain
+  std::pair<double, double> scalar;  // finite min..max over all ranks; lo > hi when none
+  uint64_t first_index = 0;          // particles on the ranks before this one
+  uint64_t total = 0;
+};
+
+// Collective: every rank passes its own particles.
+SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine);
+
+}  // namespace vki::insitu

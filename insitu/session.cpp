@@ -1,0 +1,193 @@
+#include "insitu/session.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <numeric>
+
+#include "composite/sort_last.hpp"
+#include "insitu/config_file.hpp"
+#include "insitu/scene_summary.hpp"
+#include "io/png_writer.hpp"
+
+namespace vki::insitu {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// agree_same, with a disagreement reported as the caller's bad argument on every rank.
+void agree_same(composite::Transport& t, const std::string& call, const std::string& what,
+                const std::string& description) {
+  try {
+    composite::agree_same(t, what, description);
+  } catch (const composite::CollectiveError& e) {
+    throw ApiError(VKI_ERROR_INVALID_ARGUMENT, call + ": " + e.what());
+  }
+}
+
+void copy_text(char (&field)[VKI_PATH_MAX], const std::string& text) {
+  std::strncpy(field, text.c_str(), VKI_PATH_MAX - 1);
+  field[VKI_PATH_MAX - 1] = '\0';
+}
+
+}  // namespace
+
+Session::Session(std::shared_ptr<composite::Transport> transport, const vki_config* config,
+                 const ApiError* call_error)
+    : transport_(std::move(transport)) {
+  composite::Transport& t = *transport_;
+  agreed_step(t, "vki_initialize: checking the configuration", VKI_ERROR_INVALID_ARGUMENT,
+              VKI_ERROR_INTERNAL, [&] {
+                if (call_error) throw *call_error;
+                settings_ = check_config(*config);
+              });
+  // The device may differ between ranks (one GPU each); everything else must not.
+  vki_config shared = *config;
+  std::strcpy(shared.device, "");
+  shared.validation = 0;
+  agree_same(t, "vki_initialize", "the configuration", describe_config(shared));
+  agreed_step(t, "vki_initialize: opening the Vulkan device", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE,
+              [&] {
+                context_ = std::make_unique<vk::Context>(settings_.device);
+                rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
+                const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
+                if (pixels > rasterizer_->max_pixels())
+                  throw ApiError(VKI_ERROR_UNSUPPORTED,
+                                 "'image_size' " + std::to_string(settings_.width) + "x" +
+                                     std::to_string(settings_.height) + " exceeds what " +
+                                     context_->info().name + " renders in one key buffer (" +
+                                     std::to_string(rasterizer_->max_pixels()) + " pixels)");
+              });
+}
+
+Session::~Session() = default;
+
+void Session::attach(const vki_particle_arrays* arrays) {
+  buffers_.reset();
+  arrays_.reset();
+  try {
+    if (!arrays) throw ApiError(VKI_ERROR_INVALID_ARGUMENT, "arrays is NULL");
+    check_arrays(*arrays);
+    arrays_ = *arrays;
+    attach_error_.clear();
+  } catch (const std::exception& e) {
+    attach_error_ = e.what();
+    throw;
+  }
+}
+
+vki_particle_buffers Session::allocate(uint64_t count, int type, int layout, int memory,
+                                       bool with_scalar) {
+  buffers_.reset();
+  arrays_.reset();
+  try {
+    buffers_ = std::make_unique<ParticleBuffers>(count, type, layout, memory, with_scalar);
+  } catch (const std::exception& e) {
+    attach_error_ = e.what();
+    throw;
+  }
+  arrays_ = buffers_->arrays();
+  attach_error_.clear();
+  return buffers_->pointers();
+}
+
+void Session::visualize(int64_t step, const ApiError* call_error, vki_frame_stats& stats) {
+  composite::Transport& t = *transport_;
+  agreed_step(t, "vki_visualize: checking the call", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL,
+              [&] {
+                if (call_error) throw *call_error;
+                VKI_REQUIRE(step >= 0, UsageError, "step must be at least 0, got " << step);
+                if (arrays_) return;
+                throw ApiError(
+                    VKI_ERROR_INVALID_STATE,
+                    attach_error_.empty()
+                        ? "no particles attached: call vki_attach_particles or "
+                          "vki_allocate_particles first"
+                        : "no particles attached: the last attach failed (" + attach_error_ + ")");
+              });
+  agree_same(t, "vki_visualize", "the step", std::to_string(step));
+  stats.step = step;
+  stats.ranks = t.size();
+  if (step % settings_.every == 0) render_frame(step, stats);
+  stats.validation_messages = context_->validation_messages();
+}
+
+void Session::render_frame(int64_t step, vki_frame_stats& stats) {
+  composite::Transport& t = *transport_;
+  const Clock::time_point prepare_start = Clock::now();
+  agreed_step(t, "vki_visualize: reading the particles", VKI_ERROR_INVALID_ARGUMENT,
+              VKI_ERROR_INTERNAL, [&] {
+                read_particles(*arrays_, particles_);
+                VKI_REQUIRE(settings_.color_auto || settings_.style.color_by != ColorBy::Scalar ||
+                                particles_.size() == 0 || particles_.has_scalar(),
+                            UsageError,
+                            "'color_by' is scalar but the attached particles have no scalar");
+              });
+  const SceneSummary scene = summarize_scene(t, particles_);
+  FrameRequest request;
+  agreed_step(
+      t, "vki_visualize: setting up the frame", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL,
+      [&] {
+        VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
+                    scene.total << " particles over all ranks exceed 2^32 - 1");
+        request.width = settings_.width;
+        request.height = settings_.height;
+        request.style = settings_.style;
+        if (settings_.color_auto)
+          request.style.color_by = scene.all_have_scalar ? ColorBy::Scalar : ColorBy::Uniform;
+        if (request.style.color_by == ColorBy::Scalar && !request.style.scalar_range)
+          request.style.scalar_range =
+              scene.scalar.first <= scene.scalar.second ? scene.scalar : std::pair{0.0, 1.0};
+        request.camera = settings_.auto_view
+                             ? fit_view(*settings_.auto_view, scene.bounds, request.width,
+                                        request.height, settings_.camera.fov_y_deg)
+                             : settings_.camera;
+        camera_basis(request.camera, request.width, request.height);
+      });
+  if (t.size() > 1) {
+    particles_.global_index.resize(particles_.size());
+    std::iota(particles_.global_index.begin(), particles_.global_index.end(),
+              static_cast<uint32_t>(scene.first_index));
+  }
+  stats.prepare_ms = ms_since(prepare_start);
+
+  composite::SortLastFrame out;
+  try {
+    out = composite::render_sort_last(t, *context_, *rasterizer_, particles_, request,
+                                      settings_.sort_last);
+  } catch (const std::exception& e) {
+    // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
+    throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),
+                   std::string("vki_visualize: rendering: ") + e.what());
+  }
+  const composite::RankReport& mine = out.ranks.at(size_t(t.rank()));
+  stats.rendered = 1;
+  stats.render_ms = mine.render_ms;
+  stats.composite_ms = mine.composite_ms;
+  stats.bytes_sent = mine.bytes_sent;
+  stats.bytes_received = mine.bytes_received;
+  stats.particles_input = out.totals.input;
+  stats.particles_skipped = out.totals.skipped;
+  stats.particles_in_view = out.totals.in_view();
+
+  const Clock::time_point write_start = Clock::now();
+  const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
+  const std::string path = writes ? settings_.output.path(step) : "";
+  agreed_step(t, "vki_visualize: writing the image", VKI_ERROR_IO, VKI_ERROR_IO, [&] {
+    if (writes)
+      write_png_rgba8(path, reinterpret_cast<const uint8_t*>(out.frame.rgba.data()),
+                      out.frame.width, out.frame.height);
+  });
+  stats.write_ms = writes ? ms_since(write_start) : 0;
+  copy_text(stats.output, path);
+}
+
+void Session::agree_finalize(const ApiError* call_error) {
+  agreed_step(*transport_, "vki_finalize", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL, [&] {
+    if (call_error) throw *call_error;
+  });
+}
+
+}  // namespace vki::insitu

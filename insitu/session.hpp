@@ -1,0 +1,53 @@
+// One in situ session: what a vki_context is. It owns the transport (MPI, or one local rank),
+// the Vulkan device and rasterizer, and the particles the simulation attached or had allocated,
+// and renders sort-last frames at the steps the configuration asks for.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "composite/transport.hpp"
+#include "insitu/api_error.hpp"
+#include "insitu/config.hpp"
+#include "insitu/particle_input.hpp"
+#include "render/compute_rasterizer.hpp"
+#include "vk/context.hpp"
+
+namespace vki::insitu {
+
+class Session {
+ public:
+  // Collective: checks the configuration on every rank, agrees that every rank has the same,
+  // and opens the device. `call_error` (or null) is a problem with the call found before (a null
+  // argument, a second initialize): it fails every rank. Throws ApiError.
+  Session(std::shared_ptr<composite::Transport> transport, const vki_config* config,
+          const ApiError* call_error);
+  ~Session();
+
+  // Local to the rank. A failed attach leaves no particles attached, so the next visualize fails
+  // on every rank instead of rendering stale data.
+  void attach(const vki_particle_arrays* arrays);
+  vki_particle_buffers allocate(uint64_t count, int type, int layout, int memory, bool with_scalar);
+
+  // Collective. `call_error` as for the constructor (a bad handle on this rank, found while
+  // another rank's call is valid). Throws ApiError; fills `stats` when it returns.
+  void visualize(int64_t step, const ApiError* call_error, vki_frame_stats& stats);
+
+  // Collective agreement that every rank finalizes; throws ApiError if any cannot.
+  void agree_finalize(const ApiError* call_error);
+
+ private:
+  void render_frame(int64_t step, vki_frame_stats& stats);
+
+  std::shared_ptr<composite::Transport> transport_;
+  Settings settings_;
+  std::unique_ptr<vk::Context> context_;
+  std::unique_ptr<ComputeRasterizer> rasterizer_;
+  std::unique_ptr<ParticleBuffers> buffers_;
+  std::optional<vki_particle_arrays> arrays_;  // what visualize reads
+  std::string attach_error_;                   // why nothing is attached, after a failed attach
+  Particles particles_;                        // reused between frames
+};
+
+}  // namespace vki::insitu
