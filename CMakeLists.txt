@@ -29,12 +29,13 @@ if(VKINSITU_SANITIZE)
 endif()
 
 if(VKINSITU_CUDA)
+  # Before enable_language, which would otherwise pick the compiler's default architecture.
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90)  # H100 / H200
+  endif()
   enable_language(CUDA)
   find_package(CUDAToolkit REQUIRED)
   set(CMAKE_CUDA_STANDARD 17)
-  if(NOT CMAKE_CUDA_ARCHITECTURES)
-    set(CMAKE_CUDA_ARCHITECTURES 90)
-  endif()
 endif()
 if(VKINSITU_MPI)
   find_package(MPI REQUIRED COMPONENTS C)

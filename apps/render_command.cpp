@@ -37,7 +37,7 @@ int run_render(const RenderFlags& f) {
   FrameRequest request = make_request(f, particles, particle_bounds(particles));
 
   vk::Context context(vk::ContextOptions{f.device});
-  ComputeRasterizer rasterizer(context);
+  ComputeRasterizer rasterizer(context, RasterOptions{.renderer = parse_renderer(f.renderer)});
   Frame frame = rasterizer.render(particles, request);
   VKI_REQUIRE(context.validation_messages() == 0, Error,
               "the Vulkan validation layer reported " << context.validation_messages()
@@ -70,6 +70,15 @@ Run add_render_command(CLI::App& app) {
   cmd->add_option("--scalar-column", f->scalar_column, "Column holding the scalar (CSV, LAMMPS)");
   cmd->add_option("--scalar-range", f->scalar_range, "Colour map range lo,hi (default: data)");
   cmd->add_option("--background", f->background, "Background r,g,b (0..255)")
+      ->capture_default_str();
+  cmd->add_option("--renderer", f->renderer,
+                  "compute: compute-shader rasterizer; graphics: vertex/fragment pipeline twin")
+      ->capture_default_str();
+  cmd->add_option("--quality", f->quality,
+                  "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")
+      ->capture_default_str();
+  cmd->add_option("--splat-below", f->splat_below,
+                  "fast quality: splat spheres of projected radius below this many pixels")
       ->capture_default_str();
   cmd->add_option("--depth-out", f->depth_out, "Also write ray distances, float32 (H,W) .npy");
   cmd->add_option("--id-out", f->id_out, "Also write visible particle indices, int64 (H,W) .npy");

@@ -16,7 +16,9 @@ namespace vki::apps {
 struct RenderFlags {
   std::string particles, out, size = "1024x1024", camera, view, shading = "phong";
   std::string color_by = "auto", scalar_column, scalar_range, background = "26,26,26";
-  std::string color = "230,150,60", depth_out, id_out, device = "auto";
+  std::string color = "230,150,60", depth_out, id_out, device = "auto", quality = "exact";
+  std::string renderer = "compute";
+  double splat_below = FrameRequest{}.splat_below_px;
   // Sort-last, under an MPI launcher:
   std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";
   std::string combine = "vulkan";

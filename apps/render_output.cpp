@@ -68,6 +68,8 @@ FrameRequest make_request(const RenderFlags& f, const Particles& particles, cons
                  : parse_camera(f.camera, bounds);
   r.want_depth = !f.depth_out.empty();
   r.want_ids = !f.id_out.empty();
+  r.quality = parse_quality(f.quality);
+  r.splat_below_px = f.splat_below;
   return r;
 }
 
@@ -106,7 +108,8 @@ nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::
         {"skipped", c.skipped},
         {"culled", c.culled},
         {"in_view", c.in_view()},
-        {"large_footprint", c.large}}},
+        {"large_footprint", c.large},
+        {"splats", c.splats}}},
       {"timings_ms",
        {{"load", load_ms},
         {"upload", frame.timings.upload_ms},

@@ -167,7 +167,8 @@ int run(Transport& t, const RenderFlags& f) {
   std::unique_ptr<ComputeRasterizer> rasterizer;
   collectively(t, "opening the Vulkan device", [&] {
     context = std::make_unique<vk::Context>(vk::ContextOptions{f.device});
-    rasterizer = std::make_unique<ComputeRasterizer>(*context);
+    rasterizer = std::make_unique<ComputeRasterizer>(
+        *context, RasterOptions{.renderer = parse_renderer(f.renderer)});
   });
   SortLastFrame out = render_sort_last(t, *context, *rasterizer, share, request, options);
   collectively(t, "the Vulkan validation layer", [&] {

@@ -1,6 +1,7 @@
-// Render benchmark: times the compute rasterizer on one scene, repeated, and prints the median of
-// each stage with the device named. Speed goals live here, never in tests.
+// Render benchmark: times the compute (or graphics) renderer on one scene, repeated, and prints the
+// median of each stage with the device named. Speed goals live here, never in tests.
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
+//                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "io/particle_source.hpp"
+#include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "util/exit_status.hpp"
 #include "util/parse.hpp"
@@ -27,6 +29,9 @@ int main(int argc, char** argv) {
   std::string spec = "random:1000000", size = "1024x1024", device = "auto";
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
+  std::string renderer = "compute";
+  std::string order = "input", quality = "exact", shading = "phong", view = "iso";
+  double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
   app.add_option("--size", size, "Image size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--repeat", repeat, "Timed frames (after one warm-up)")
@@ -35,19 +40,35 @@ int main(int argc, char** argv) {
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
   app.add_option("--large-threshold", large_threshold, "Footprint pixels before the large pass")
       ->capture_default_str();
+  app.add_option("--renderer", renderer, "compute | graphics")
+      ->check(CLI::IsMember({"compute", "graphics"}))
+      ->capture_default_str();
+  app.add_option("--order", order, "input | morton (sort the particles first, see spatial_order)")
+      ->check(CLI::IsMember({"input", "morton"}))
+      ->capture_default_str();
+  app.add_option("--quality", quality, "exact | fast")->capture_default_str();
+  app.add_option("--splat-below", splat_below, "fast: splat radius threshold, pixels")
+      ->capture_default_str();
+  app.add_option("--shading", shading, "flat | lambert | phong")->capture_default_str();
+  app.add_option("--view", view, "iso | front | top | side")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return vki::run_reporting_errors("bench_render", [&] {
     vki::Particles particles = vki::load_particles(spec);
+    if (order == "morton") vki::sort_morton(particles);
     vki::Extent extent = vki::parse_extent(size, "--size");
     vki::FrameRequest request;
     request.width = extent.width;
     request.height = extent.height;
-    request.camera =
-        vki::fit_view(vki::View::Iso, vki::particle_bounds(particles), extent.width, extent.height);
+    request.camera = vki::fit_view(vki::parse_view(view), vki::particle_bounds(particles),
+                                   extent.width, extent.height);
+    request.quality = vki::parse_quality(quality);
+    request.splat_below_px = splat_below;
+    request.style.shading = vki::parse_shading(shading);
     request.style.color_by = vki::ColorBy::Scalar;
     vki::vk::Context context(vki::vk::ContextOptions{device});
     vki::RasterOptions options;
     options.large_threshold = large_threshold;
+    options.renderer = renderer == "graphics" ? vki::Renderer::Graphics : vki::Renderer::Compute;
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, resolve, readback, total;
@@ -66,9 +87,15 @@ int main(int argc, char** argv) {
         {"particles", spec},
         {"size", size},
         {"repeat", repeat},
+        {"renderer", renderer},
+        {"order", order},
+        {"quality", quality},
+        {"shading", shading},
+        {"view", view},
         {"large_threshold", large_threshold},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
+        {"splats", counts.splats},
         {"median_ms",
          {{"upload", median(upload)},
           {"render", median(render)},

@@ -1,4 +1,5 @@
-# Writes the SPIR-V file SPV as a C++ source OUT defining vki::shaders::NAME().
+# Writes the SPIR-V file SPV (compiled from SOURCE) as a C++ source OUT defining
+# vki::shaders::NAME().
 file(READ ${SPV} _hex HEX)
 string(LENGTH "${_hex}" _len)
 math(EXPR _words "${_len} / 8")
@@ -18,7 +19,7 @@ while(_i LESS _len)
     string(APPEND _body "\n")
   endif()
 endwhile()
-file(WRITE ${OUT} "// Generated from ${NAME}.comp by cmake/EmbedSpirv.cmake: do not edit.\n"
+file(WRITE ${OUT} "// Generated from ${SOURCE} by cmake/EmbedSpirv.cmake: do not edit.\n"
   "#include \"shaders/spirv.hpp\"\n"
   "namespace vki::shaders {\n"
   "namespace {\nconst std::uint32_t kWords[${_words}] = {\n${_body}};\n}\n"

@@ -16,6 +16,9 @@ CompositeStats composite_keys(Transport& transport, vk::Context& context,
                               ComputeRasterizer& rasterizer, const FrameRequest& request,
                               const SortLastOptions& options, const CompositeOptions& composite,
                               bool empty) {
+  if (options.compositor.run)
+    return options.compositor.run(transport, rasterizer.key_buffer(), request.width, request.height,
+                                  composite, empty);
   if (options.backend == CombineBackend::Vulkan) {
     VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height);
     return run_composite(transport, image, composite, empty);
@@ -33,16 +36,16 @@ std::string encode_report(const RankReport& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.counts.input << ' ' << r.counts.skipped << ' ' << r.counts.culled << ' ' << r.counts.large
-    << ' ' << r.render_ms << ' ' << r.composite_ms << ' ' << r.bytes_sent << ' '
-    << r.bytes_received;
+    << ' ' << r.counts.splats << ' ' << r.render_ms << ' ' << r.composite_ms << ' ' << r.bytes_sent
+    << ' ' << r.bytes_received;
   return s.str();
 }
 
 RankReport decode_report(const std::string& text) {
   RankReport r;
   std::istringstream s(text);
-  s >> r.counts.input >> r.counts.skipped >> r.counts.culled >> r.counts.large >> r.render_ms >>
-      r.composite_ms >> r.bytes_sent >> r.bytes_received;
+  s >> r.counts.input >> r.counts.skipped >> r.counts.culled >> r.counts.large >> r.counts.splats >>
+      r.render_ms >> r.composite_ms >> r.bytes_sent >> r.bytes_received;
   VKI_REQUIRE(!s.fail(), Error, "malformed rank report '" << text << "'");
   return r;
 }
@@ -59,7 +62,10 @@ std::string frame_settings(const FrameRequest& r, const SortLastOptions& o) {
   std::ostringstream s;
   s << r.width << "x" << r.height << " " << camera << " shading=" << int(r.style.shading)
     << " color_by=" << int(r.style.color_by) << " color=" << r.style.uniform_rgba
-    << " background=" << r.style.background_rgba;
+    << " background=" << r.style.background_rgba << " quality=" << int(r.quality);
+  char splat[60];
+  std::snprintf(splat, sizeof splat, " splat_below=%a", r.splat_below_px);
+  s << splat;
   if (r.style.scalar_range) {
     char range[100];
     std::snprintf(range, sizeof range, " range=%a,%a", r.style.scalar_range->first,
@@ -69,8 +75,8 @@ std::string frame_settings(const FrameRequest& r, const SortLastOptions& o) {
   s << " strategy=" << strategy_name(o.composite.strategy) << " radix=";
   for (uint32_t k : o.composite.strategy_options.radix) s << k << ",";
   s << " codec=" << codec_name(o.composite.codec) << " gather=" << o.composite.gather
-    << " backend=" << combine_backend_name(o.backend) << " rgba=" << r.want_rgba
-    << " depth=" << r.want_depth << " ids=" << r.want_ids;
+    << " backend=" << (o.compositor.run ? o.compositor.name : combine_backend_name(o.backend))
+    << " rgba=" << r.want_rgba << " depth=" << r.want_depth << " ids=" << r.want_ids;
   return s.str();
 }
 
@@ -124,6 +130,7 @@ SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
     out.totals.skipped += c.skipped;
     out.totals.culled += c.culled;
     out.totals.large += c.large;
+    out.totals.splats += c.splats;
   }
   return out;
 }

@@ -4,6 +4,7 @@
 // compact codec cannot carry: IDs travel sparse when compact is chosen).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,9 +18,21 @@ enum class CombineBackend { Cpu, Vulkan };
 CombineBackend parse_combine_backend(const std::string& text);
 const char* combine_backend_name(CombineBackend backend);
 
+// The extension point for combine backends and transports that live outside composite/ (the
+// CUDA ones: cuda_interop/cuda_compositor.hpp), so composite/ never includes CUDA headers. When
+// `run` is set it composites the keys in the rendered key buffer in place, leaving the result
+// there, instead of `backend`; `name` goes into the settings every rank must agree on.
+struct KeyCompositor {
+  std::string name;
+  std::function<CompositeStats(Transport& transport, vk::Buffer& keys, uint32_t width,
+                               uint32_t height, const CompositeOptions& options, bool empty)>
+      run;
+};
+
 struct SortLastOptions {
   CompositeOptions composite;
   CombineBackend backend = CombineBackend::Vulkan;
+  KeyCompositor compositor;  // overrides `backend` when its `run` is set
 };
 
 struct RankReport {  // what one rank did, for the root's statistics

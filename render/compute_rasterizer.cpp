@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include "render/key.hpp"
 #include "shaders/common/raster_params.glsl"
 #include "shaders/spirv.hpp"
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 #include "vk/timestamps.hpp"
 
 namespace vki {
@@ -44,7 +46,24 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
       counters_(context, sizeof(glsl::RasterCounters), vk::MemoryIntent::Readback),
-      params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {}
+      params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
+  if (options.renderer == Renderer::Graphics)
+    graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
+}
+
+Renderer parse_renderer(const std::string& text) {
+  if (text == "compute") return Renderer::Compute;
+  if (text == "graphics") return Renderer::Graphics;
+  throw UsageError("--renderer: expected compute or graphics, got '" + text + "'");
+}
+
+// By default, room for 16 screens' worth of tiles (at least 16384 items). Past that the
+// whole-particle list takes over, which is still correct, only less evenly spread.
+uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) const {
+  if (options_.large_tile_capacity) return options_.large_tile_capacity;
+  const uint64_t pixels = uint64_t{request.width} * request.height;
+  return static_cast<uint32_t>(std::max<uint64_t>(16384, pixels / 256));
+}
 
 uint64_t ComputeRasterizer::max_pixels() const {
   return std::min<uint64_t>(context_.info().max_memory_allocation_size / sizeof(uint64_t),
@@ -60,6 +79,10 @@ void ComputeRasterizer::check_request(const FrameRequest& request) const {
                         << pixels * 8 << " bytes; " << context_.info().name << " allows at most "
                         << max_pixels() << " pixels per image ("
                         << context_.info().max_memory_allocation_size << " bytes per buffer)");
+  if (graphics_pass_) graphics_pass_->check_extent(request.width, request.height);
+  VKI_REQUIRE(std::isfinite(request.splat_below_px) && request.splat_below_px >= 0, UsageError,
+              "--splat-below: expected a finite number of pixels >= 0, got "
+                  << request.splat_below_px);
 }
 
 void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request,
@@ -82,18 +105,26 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
                                << n << " particles");
   // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
   // distance from the eye, not of the distance from the origin.
-  std::vector<float> spheres(4 * n);
-  const glm::dvec3 eye = request.camera.eye;
-  for (uint64_t i = 0; i < n; ++i) {
-    const Sphere& s = particles.spheres[i];
-    spheres[4 * i + 0] = static_cast<float>(s.x - eye.x);
-    spheres[4 * i + 1] = static_cast<float>(s.y - eye.y);
-    spheres[4 * i + 2] = static_cast<float>(s.z - eye.z);
-    spheres[4 * i + 3] = static_cast<float>(s.radius);
-  }
   reserve(context_, spheres_, std::max<uint64_t>(n, 1) * 16, vk::MemoryIntent::DeviceLocal);
   reserve(context_, large_list_, (n + 1) * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-  spheres_.upload(bytes_of(spheres));
+  reserve(context_, large_tiles_, 8 + large_tile_capacity(request) * 8,
+          vk::MemoryIntent::DeviceLocal);
+  const glm::dvec3 eye = request.camera.eye;
+  spheres_.upload_generated(
+      n * 16,
+      [&](std::span<std::byte> chunk, VkDeviceSize offset) {
+        float* out = reinterpret_cast<float*>(chunk.data());
+        const Sphere* in = particles.spheres.data() + offset / 16;
+        parallel_for(chunk.size() / 16, [&](uint64_t begin, uint64_t end) {
+          for (uint64_t i = begin; i < end; ++i) {
+            out[4 * i + 0] = static_cast<float>(in[i].x - eye.x);
+            out[4 * i + 1] = static_cast<float>(in[i].y - eye.y);
+            out[4 * i + 2] = static_cast<float>(in[i].z - eye.z);
+            out[4 * i + 3] = static_cast<float>(in[i].radius);
+          }
+        });
+      },
+      staging_);
   if (particles.has_scalar() && request.style.color_by == ColorBy::Scalar) {
     std::vector<float> scalars(particles.scalar.begin(), particles.scalar.end());
     reserve(context_, scalars_, std::max<uint64_t>(n, 1) * sizeof(float),
@@ -115,20 +146,26 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
   frame.timings.upload_ms += ms_since(start);
 }
 
-void ComputeRasterizer::record_raster(VkCommandBuffer cb) {
+void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request) {
+  VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
   vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
-  vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+  vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
+  vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
               VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
   uint64_t params = params_.address();
-  vk::Grid grid = vk::grid_for((particle_count_ + kSmallGroup - 1) / kSmallGroup,
-                               context_.info().max_compute_work_group_count[0]);
-  small_pass_.dispatch(cb, &params, grid.x, grid.y);
-  vk::compute_to_compute_barrier(cb);
-  large_pass_.dispatch(cb, &params, particle_count_ ? options_.large_groups : 0);
-  vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+  if (graphics_pass_) {
+    graphics_pass_->record(cb, params, request.width, request.height, particle_count_);
+  } else {
+    vk::Grid grid = vk::grid_for((particle_count_ + kSmallGroup - 1) / kSmallGroup,
+                                 context_.info().max_compute_work_group_count[0]);
+    small_pass_.dispatch(cb, &params, grid.x, grid.y);
+    vk::compute_to_compute_barrier(cb);
+    large_pass_.dispatch(cb, &params, particle_count_ ? options_.large_groups : 0);
+  }
+  vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_WRITE_BIT,
               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
                   VK_PIPELINE_STAGE_HOST_BIT,
               VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
@@ -143,6 +180,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.scalars = request.style.color_by == ColorBy::Scalar && scalars_ ? scalars_.address() : 0;
   p.ids = has_ids_ ? ids_.address() : 0;
   p.keys = keys_.address();
+  p.large_tiles = large_tiles_.address();
   p.large_list = large_list_.address();
   p.counters = counters_.address();
   p.origin = glm::vec3(0.0f);
@@ -162,13 +200,17 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.scalar_inv_range =
       scalar_hi > scalar_lo ? static_cast<float>(1.0 / (scalar_hi - scalar_lo)) : 0.0f;
   p.large_threshold = options_.large_threshold;
+  p.large_tile_capacity = large_tile_capacity(request);
+  p.splat_below =
+      request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
+  p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
   std::memcpy(params_.mapped(), &p, sizeof p);
 
   vk::Timestamps timestamps(context_, 2);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
-    record_raster(cb);
+    record_raster(cb, request);
     timestamps.write(cb, 1);
   });
   if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
@@ -177,6 +219,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.counts.skipped = counters.skipped;
   frame.counts.culled = counters.culled;
   frame.counts.large = counters.large;
+  frame.counts.splats = counters.splats;
 }
 
 void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame) {

@@ -1,6 +1,6 @@
 // The compute-shader sphere rasterizer (DESIGN.md, "Compute-shader rasterization first"). Each
 // sphere is projected by one thread; footprints up to `large_threshold` pixels are drawn by that
-// thread, bigger ones by a workgroup each in a second pass. Every covered pixel gets the exact
+// thread, bigger ones are cut into tiles that a second pass spreads over many workgroups. Every covered pixel gets the exact
 // ray-sphere entry distance and an atomicMin of its 64-bit key. A decode pass turns colour keys
 // into RGBA8 and depth on the device, so only the requested arrays are read back.
 //
@@ -12,15 +12,22 @@
 
 #include "io/particles.hpp"
 #include "render/frame.hpp"
+#include "render/graphics_sphere_pass.hpp"
 #include "vk/buffer.hpp"
 #include "vk/compute_pipeline.hpp"
 #include "vk/context.hpp"
 
 namespace vki {
 
+// Which pipeline draws the spheres; both give the same key image (render/graphics_sphere_pass.hpp).
+enum class Renderer { Compute, Graphics };
+Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphics`
+
 struct RasterOptions {
+  Renderer renderer = Renderer::Compute;
   uint32_t large_threshold = 1024;  // pixels in a footprint's box before the large pass takes it
-  uint32_t large_groups = 512;      // workgroups of the large pass
+  uint32_t large_groups = 1024;     // workgroups of the large pass (enough to fill an H100)
+  uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
 };
 
 enum class Payload : uint32_t { Color = 0, Id = 1 };  // raster_params.glsl kPayload*
@@ -46,13 +53,16 @@ class ComputeRasterizer {
 
  private:
   void check_request(const FrameRequest& request) const;
-  void record_raster(VkCommandBuffer cb);
+  void record_raster(VkCommandBuffer cb, const FrameRequest& request);
+  uint32_t large_tile_capacity(const FrameRequest& request) const;
 
   vk::Context& context_;
   RasterOptions options_;
   const vk::ComputePipeline &small_pass_, &large_pass_, &decode_pass_;
-  vk::Buffer spheres_, scalars_, ids_, large_list_, counters_, params_;
+  std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
+  vk::Buffer spheres_, scalars_, ids_, large_tiles_, large_list_, counters_, params_;
   vk::Buffer keys_, rgba_, depth_;
+  vk::Buffer staging_;  // reused by uploads on devices whose memory the host cannot map
   uint64_t particle_count_ = 0;
   bool has_ids_ = false;
   std::pair<double, double> scalar_range_{0, 1};

@@ -18,6 +18,8 @@ struct FrameRequest {
   bool want_rgba = true;    // RGBA8, background filled in
   bool want_depth = false;  // float32 ray distance, +inf for background
   bool want_ids = false;    // int64 input index of the visible particle, -1 for background
+  Quality quality = Quality::Exact;
+  double splat_below_px = 0.25;  // fast quality's threshold
 };
 
 struct FrameCounts {
@@ -25,6 +27,7 @@ struct FrameCounts {
   uint64_t skipped = 0;  // non-finite position, or radius not positive and finite
   uint64_t culled = 0;   // behind the eye, containing the eye, or covering no pixel center
   uint64_t large = 0;    // drawn by the large-footprint pass
+  uint64_t splats = 0;   // drawn as one-pixel splats (fast quality)
   uint64_t in_view() const { return input - skipped - culled; }
 };
 

@@ -7,6 +7,12 @@
 
 namespace vki {
 
+Quality parse_quality(const std::string& text) {
+  if (text == "exact") return Quality::Exact;
+  if (text == "fast") return Quality::Fast;
+  throw UsageError("--quality: expected exact or fast, got '" + text + "'");
+}
+
 Shading parse_shading(const std::string& text) {
   if (text == "flat") return Shading::Flat;
   if (text == "lambert") return Shading::Lambert;

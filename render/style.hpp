@@ -1,5 +1,6 @@
 // How keys get their colour: the lighting model, what the base colour follows, the scalar range
-// for colour mapping, and the background. Parsed from the render flags.
+// for colour mapping, the background, and how exactly spheres are drawn. Parsed from the render
+// flags.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +22,12 @@ struct RenderStyle {
   std::optional<std::pair<double, double>> scalar_range;  // nullopt: the data's finite min..max
   uint32_t background_rgba = 0xff1a1a1a;
 };
+
+// exact: every sphere ray cast. fast: spheres of projected radius below `splat_below_px` pixels
+// (radius / forward distance * height / (2 tan(fov/2))) are one-pixel splats at the pixel that
+// holds the projected center, with the center's distance as depth, lit as if facing the eye.
+enum class Quality { Exact, Fast };
+Quality parse_quality(const std::string& text);
 
 Shading parse_shading(const std::string& text);
 // "auto" picks scalar when the particles carry one, else uniform.

@@ -24,17 +24,21 @@ function(vkinsitu_vulkan_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE vkinsitu_test_support GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT VKINSITU_VALIDATION=1 LABELS vulkan)
+                       PROPERTIES ENVIRONMENT VKINSITU_VALIDATION=1 LABELS vulkan
+                                  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 vkinsitu_vulkan_test(test_vk_core vk/test_vk_core.cpp)
 vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
 vkinsitu_vulkan_test(test_extremes render/test_extremes.cpp)
+vkinsitu_vulkan_test(test_graphics_renderer render/test_graphics_renderer.cpp)
+vkinsitu_vulkan_test(test_quality render/test_quality.cpp)
 
 add_subdirectory(io)
 add_subdirectory(composite)
 add_subdirectory(cli)
 add_subdirectory(dem)
+add_subdirectory(demo)
 add_subdirectory(insitu)
 add_subdirectory(gpu)
 if(VKINSITU_MPI)

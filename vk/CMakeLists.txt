@@ -6,5 +6,6 @@ add_library(vkinsitu_vk STATIC
   buffer.cpp
   timeline.cpp
   compute_pipeline.cpp
+  graphics_pipeline.cpp
   timestamps.cpp)
 target_link_libraries(vkinsitu_vk PUBLIC vkinsitu_util Vulkan::Vulkan)

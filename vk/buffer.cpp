@@ -148,9 +148,29 @@ void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
   }
   Buffer staging(*context_, std::min<VkDeviceSize>(bytes.size(), kStagingChunk),
                  MemoryIntent::Upload);
-  for (VkDeviceSize done = 0; done < bytes.size(); done += staging.size()) {
-    VkDeviceSize n = std::min<VkDeviceSize>(staging.size(), bytes.size() - done);
-    std::memcpy(staging.mapped(), bytes.data() + done, n);
+  copy_through(staging, offset, bytes.size(), [&](std::span<std::byte> chunk, VkDeviceSize at) {
+    std::memcpy(chunk.data(), bytes.data() + at, chunk.size());
+  });
+}
+
+void Buffer::upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging) {
+  VKI_REQUIRE(size <= size_, Error,
+              "upload of " << size << " bytes overruns a buffer of " << size_);
+  if (size == 0) return;
+  if (mapped_) {
+    fill(std::span(static_cast<std::byte*>(mapped_), size), 0);
+    return;
+  }
+  if (!staging || staging.mapped() == nullptr)
+    staging = Buffer(*context_, std::min<VkDeviceSize>(size, kStagingChunk), MemoryIntent::Upload);
+  copy_through(staging, 0, size, fill);
+}
+
+void Buffer::copy_through(Buffer& staging, VkDeviceSize offset, VkDeviceSize size,
+                          const Fill& fill) {
+  for (VkDeviceSize done = 0; done < size; done += staging.size()) {
+    VkDeviceSize n = std::min<VkDeviceSize>(staging.size(), size - done);
+    fill(std::span(static_cast<std::byte*>(staging.mapped()), n), done);
     context_->submit_and_wait([&](VkCommandBuffer cb) {
       VkBufferCopy region{0, offset + done, n};
       vkCmdCopyBuffer(cb, staging.handle(), buffer_, 1, &region);

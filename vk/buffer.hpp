@@ -12,6 +12,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 
 namespace vki::vk {
@@ -39,6 +40,11 @@ class Buffer {
 
   // Copies bytes into / out of the buffer at `offset`, through a staging buffer if needed.
   void upload(std::span<const std::byte> bytes, VkDeviceSize offset = 0);
+  // Writes the first `size` bytes by calling fill(chunk, offset of the chunk) over consecutive
+  // chunks that lie straight in mapped memory or in `staging` (an Upload buffer the caller
+  // keeps between calls), so large arrays are produced in place, never copied whole first.
+  using Fill = std::function<void(std::span<std::byte> chunk, VkDeviceSize offset)>;
+  void upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging);
   void read(std::span<std::byte> bytes, VkDeviceSize offset = 0) const;
 
   // A new fd for the memory (the caller owns it); Exportable buffers only.
@@ -47,6 +53,8 @@ class Buffer {
 
  private:
   void release();
+  // Fills `staging` chunk by chunk and copies each to `offset` onwards on the GPU.
+  void copy_through(Buffer& staging, VkDeviceSize offset, VkDeviceSize size, const Fill& fill);
 
   Context* context_ = nullptr;
   VkBuffer buffer_ = VK_NULL_HANDLE;

@@ -65,6 +65,26 @@ std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
   return devices;
 }
 
+// The graphics renderer needs dynamic rendering (an extension, since the instance targets Vulkan
+// 1.2) and shader stores and atomics in the vertex and fragment stages; it is optional.
+bool supports_graphics_renderer(VkPhysicalDevice physical) {
+  uint32_t count = 0;
+  vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, nullptr);
+  std::vector<VkExtensionProperties> extensions(count);
+  vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, extensions.data());
+  bool has_extension = false;
+  for (const auto& e : extensions)
+    has_extension |= std::strcmp(e.extensionName, VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME) == 0;
+  if (!has_extension) return false;
+  auto dynamic = make<VkPhysicalDeviceDynamicRenderingFeaturesKHR>(
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES_KHR);
+  auto features =
+      make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &dynamic);
+  vkGetPhysicalDeviceFeatures2(physical, &features);
+  return dynamic.dynamicRendering && features.features.fragmentStoresAndAtomics &&
+         features.features.vertexPipelineStoresAndAtomics;
+}
+
 std::vector<DeviceInfo> describe(const std::vector<VkPhysicalDevice>& devices) {
   std::vector<DeviceInfo> infos;
   for (uint32_t i = 0; i < devices.size(); ++i) infos.push_back(query_device_info(devices[i], i));
@@ -138,14 +158,22 @@ Context::Context(const ContextOptions& options) {
     f12.timelineSemaphore = VK_TRUE;
     f12.bufferDeviceAddress = VK_TRUE;
     f12.scalarBlockLayout = VK_TRUE;
+    graphics_renderer_ = supports_graphics_renderer(physical_);
+    auto dynamic = make<VkPhysicalDeviceDynamicRenderingFeaturesKHR>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES_KHR);
+    dynamic.dynamicRendering = VK_TRUE;
+    if (graphics_renderer_) f12.pNext = &dynamic;
     auto features =
         make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     features.features.shaderInt64 = VK_TRUE;
+    features.features.fragmentStoresAndAtomics = graphics_renderer_;
+    features.features.vertexPipelineStoresAndAtomics = graphics_renderer_;
 
     std::vector<const char*> extensions;
     if (info_.external_memory_fd) extensions.push_back(VK_KHR_EXTERNAL_MEMORY_FD_EXTENSION_NAME);
     if (info_.external_semaphore_fd)
       extensions.push_back(VK_KHR_EXTERNAL_SEMAPHORE_FD_EXTENSION_NAME);
+    if (graphics_renderer_) extensions.push_back(VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME);
 
     auto device_info = make<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features);
     device_info.queueCreateInfoCount = 1;

@@ -45,6 +45,8 @@ class Context {
   const DeviceInfo& info() const { return info_; }
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
   bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+  // Dynamic rendering and vertex/fragment stores and atomics are enabled (the graphics renderer).
+  bool graphics_renderer_supported() const { return graphics_renderer_; }
 
   // Validation messages (warnings and errors) seen so far.
   uint64_t validation_messages() const { return validation_messages_.load(); }
@@ -77,6 +79,7 @@ class Context {
   std::map<const uint32_t*, std::unique_ptr<ComputePipeline>> pipelines_;
   DeviceInfo info_;
   VkPhysicalDeviceMemoryProperties memory_{};
+  bool graphics_renderer_ = false;
   std::atomic<uint64_t> validation_messages_{0};
 };
 

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
 
 #include "util/error.hpp"
 
@@ -41,8 +42,11 @@ size_t select_device(const std::vector<DeviceInfo>& devices, const std::string& 
                           << ": no Vulkan device found (install mesa-vulkan-drivers for lavapipe, "
                              "or a GPU driver)");
   bool by_index = !request.empty() && request.find_first_not_of("0123456789") == std::string::npos;
-  VKI_REQUIRE(by_index || request == "auto" || request == "gpu" || request == "cpu", UsageError,
-              "--device " << request << ": expected auto, gpu, cpu or a device index");
+  const std::string_view uuid_prefix = "uuid:";
+  const bool by_uuid = request.starts_with(uuid_prefix);
+  VKI_REQUIRE(by_index || by_uuid || request == "auto" || request == "gpu" || request == "cpu",
+              UsageError,
+              "--device " << request << ": expected auto, gpu, cpu, uuid:<uuid> or a device index");
   size_t wanted_index = 0;
   if (by_index) {
     auto [end, ec] = std::from_chars(request.data(), request.data() + request.size(), wanted_index);
@@ -59,6 +63,8 @@ size_t select_device(const std::vector<DeviceInfo>& devices, const std::string& 
     std::vector<std::string> missing = missing_required_features(d);
     if (by_index && i != wanted_index)
       rejected = "not the requested index";
+    else if (by_uuid && uuid_string(d.uuid) != request.substr(uuid_prefix.size()))
+      rejected = "UUID " + uuid_string(d.uuid) + " differs";
     else if (!missing.empty())
       rejected = "lacks " + join(missing);
     else if (request == "gpu" && !is_gpu(d.type))

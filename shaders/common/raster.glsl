@@ -1,5 +1,6 @@
 // The per-particle and per-pixel work of the compute rasterizer, shared by the small-footprint
-// pass (one thread per particle) and the large-footprint pass (one workgroup per particle).
+// pass (one thread per particle) and the large-footprint pass (tiles of a footprint spread over
+// workgroups).
 // A pixel is covered iff the ray through its center enters the sphere at a distance > 0 from
 // the eye; its key is (float bits of that distance) << 32 | payload, combined with atomicMin.
 #ifndef VKI_RASTER_GLSL
@@ -21,18 +22,40 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
   uint count;
   uint index[];
 };
+layout(buffer_reference, scalar, buffer_reference_align = 8) buffer LargeTiles {
+  uint count;  // items requested; those beyond large_tile_capacity went to LargeList instead
+  uint pad;
+  uvec2 item[];  // (particle index, first tile of the footprint in row-major tile order)
+};
+
+// Tiles across a footprint box, and in it.
+uvec2 footprint_tiles(ivec4 box) {
+  return uvec2((uint(box.z - box.x) + kTileSide) / kTileSide,
+               (uint(box.w - box.y) + kTileSide) / kTileSide);
+}
 
 layout(push_constant, scalar) uniform Push { RasterParams params; }
 pc;
 
 bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }
 
-// The sphere's center in camera space (x right, y up, z forward) and its pixel bounding box
-// (i0, j0, i1, j1), inclusive. Returns false when no pixel center can hit it.
-bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
+// What the renderers draw; the rest is skipped and counted.
+bool sphere_valid(vec4 s) {
+  return finite(s.x) && finite(s.y) && finite(s.z) && finite(s.w) && s.w > 0.0;
+}
+
+// The sphere's center in camera space (x right, y up, z forward).
+vec3 camera_center(vec4 sphere) {
   RasterParams p = pc.params;
   vec3 rel = sphere.xyz - p.origin;
-  c = vec3(dot(rel, p.right), dot(rel, p.up), dot(rel, p.forward));
+  return vec3(dot(rel, p.right), dot(rel, p.up), dot(rel, p.forward));
+}
+
+// The sphere's center in camera space and its pixel bounding box (i0, j0, i1, j1), inclusive.
+// Returns false when no pixel center can hit it.
+bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
+  RasterParams p = pc.params;
+  c = camera_center(sphere);
   float r = sphere.w;
   box = ivec4(0, 0, -1, -1);
   // Behind the eye, or containing it (seen from inside, a sphere shows no front surface).
@@ -85,11 +108,10 @@ float ray_sphere_entry(vec3 d, vec3 c, float r) {
   return outside / (b + sqrt(disc));
 }
 
-void raster_pixel(int i, int j, vec3 c, float r, uint index) {
+// Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
+// A splat is lit as if facing the eye; a sphere by its surface normal where it is resolvable.
+void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
   RasterParams p = pc.params;
-  vec3 d = pixel_ray(i, j);
-  float t = ray_sphere_entry(d, c, r);
-  if (t <= 0.0) return;
   // Address the row, so that images of more than 2^32 pixels index correctly.
   Keys row = Keys(p.keys + (uint64_t(j) * p.width) * 8ul);
   uint pixel = uint(i);
@@ -106,11 +128,33 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
     vec3 base = base_color(p.color_by, p.uniform_rgba, global, s, p.scalar_min, p.scalar_inv_range);
     vec3 offset = t * d - c;
     float len = length(offset);
-    vec3 normal = len > 0.0 && normal_resolvable(r, length(c)) ? offset / len : -d;
+    vec3 normal = !splat && len > 0.0 && normal_resolvable(r, length(c)) ? offset / len : -d;
     payload = pack_rgba8(shade(p.shading, base, normal, d));
   }
   uint64_t key = depth | payload;
   if (key < row.k[pixel]) atomicMin(row.k[pixel], key);
+}
+
+void raster_pixel(int i, int j, vec3 c, float r, uint index) {
+  vec3 d = pixel_ray(i, j);
+  float t = ray_sphere_entry(d, c, r);
+  if (t > 0.0) write_key(i, j, t, d, c, r, false, index);
+}
+
+// Fast quality: a sphere entirely in front of the eye whose projected radius is below
+// splat_below pixels. Returns false (draw it exactly) otherwise; true once handled, which
+// includes a center projecting outside the image (then nothing is drawn).
+bool splat(vec3 c, float r, uint index, out bool drawn) {
+  RasterParams p = pc.params;
+  drawn = false;
+  if (!(c.z > r && r * p.pixels_per_tan < p.splat_below * c.z)) return false;
+  // The pixel that contains the projected center, in the image-plane convention of pixel_ray.
+  float x = (c.x / (c.z * p.tan_x) + 1.0) * 0.5 * float(p.width);
+  float y = (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * float(p.height);
+  if (!(x >= 0.0 && x < float(p.width) && y >= 0.0 && y < float(p.height))) return true;
+  drawn = true;
+  write_key(int(x), int(y), length(c), normalize(c), c, r, true, index);
+  return true;
 }
 
 #endif

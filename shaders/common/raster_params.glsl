@@ -14,7 +14,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t scalars;     // float per particle, or 0
   uint64_t ids;         // uint global index per particle, or 0 (then the index itself)
   uint64_t keys;        // uint64 per pixel, row-major, row 0 at the top
-  uint64_t large_list;  // uint count, then particle indices for the large-footprint pass
+  uint64_t large_tiles;  // LargeTiles: (particle, first tile) items for the large-footprint pass
+  uint64_t large_list;   // LargeList: whole particles for the large pass when large_tiles is full
   uint64_t counters;    // RasterCounters
   vec3 origin;          // subtracted from positions first (zero when the host rebased them)
   float tan_x;          // half-width of the image plane at distance 1
@@ -31,7 +32,11 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint uniform_rgba;
   float scalar_min;
   float scalar_inv_range;
-  uint large_threshold;  // footprints of more pixels than this go to the large pass
+  uint large_threshold;      // footprints of more pixels than this go to the large pass
+  uint large_tile_capacity;  // items large_tiles holds
+  float splat_below;         // fast quality: spheres of a smaller projected radius (pixels)
+                             // become one-pixel splats; 0 renders every sphere exactly
+  float pixels_per_tan;      // height / (2 tan_y): projected size in pixels at distance 1
 };
 
 // Counters the passes accumulate, read back for the frame statistics.
@@ -43,7 +48,13 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounte
   uint skipped;  // non-finite position or radius not positive and finite
   uint culled;   // behind the eye, containing the eye, or outside the image
   uint large;    // footprints sent to the large pass
+  uint splats;   // drawn as one-pixel splats (fast quality)
 };
+
+// The large pass works in tiles of kTileSide x kTileSide pixels (one pixel per thread of its
+// 256-thread workgroup), kTilesPerItem tiles of one footprint per work item.
+const uint kTileSide = 16u;
+const uint kTilesPerItem = 16u;
 
 const uint kPayloadColor = 0u;
 const uint kPayloadId = 1u;

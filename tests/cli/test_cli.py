@@ -281,6 +281,12 @@ BAD_CASES = {
     "shading_unknown": (render("random:20", "--shading", "toon"), ["--shading", "toon"]),
     "shading_empty": (render("random:20", "--shading", ""), ["--shading"]),
     "color_by_unknown": (render("random:20", "--color-by", "mass"), ["--color-by", "mass"]),
+    "renderer_unknown": (render("random:20", "--renderer", "ray"), ["--renderer", "ray"]),
+    "quality_unknown": (render("random:20", "--quality", "medium"), ["--quality", "medium"]),
+    "splat_below_negative": (render("random:20", "--quality", "fast", "--splat-below", "-1"),
+                             ["--splat-below"]),
+    "splat_below_nan": (render("random:20", "--quality", "fast", "--splat-below", "nan"),
+                        ["--splat-below"]),
     "background_two_values": (render("random:20", "--background", "1,2"),
                               ["--background", "1,2"]),
     "background_256": (render("random:20", "--background", "1,2,256"),
@@ -519,6 +525,23 @@ class GoodRunTest(CliTestCase):
         self.assertEqual(png_size(self.path("o.png"))[:2], (24, 16))
         self.assertEqual(tuple(read_npy(self.path("d.npy"))[0]["shape"]), (16, 24))
         self.assertEqual(tuple(read_npy(self.path("i.npy"))[0]["shape"]), (16, 24))
+
+    def test_fast_quality_reports_splats(self):
+        args = ["render", "--particles", "random:5000:3", "--out", "o.png", "--size", "32x32",
+                "--quality", "fast", "--splat-below", "100", "--json"]
+        p = self.assert_good(args, ["o.png"])
+        c = json.loads(p.stdout)["particles"]
+        self.assertGreater(c["splats"], 0)
+        self.assertEqual(c["splats"], c["in_view"])
+
+    def test_graphics_renderer_matches_compute(self):
+        base = ["render", "--particles", "random:3000:4", "--size", "40x30", "--id-out"]
+        self.assert_good(base + ["c.npy", "--out", "c.png"], ["c.png", "c.npy"])
+        self.inputs = tree(self.dir)
+        self.assert_good(base + ["g.npy", "--out", "g.png", "--renderer", "graphics"],
+                         ["g.png", "g.npy"])
+        with open(self.path("c.npy"), "rb") as a, open(self.path("g.npy"), "rb") as b:
+            self.assertEqual(a.read(), b.read())
 
     def test_camera(self):
         args = ["render", "--particles", "lattice:3,3,3", "--out", "o.png", "--size", "16x16",

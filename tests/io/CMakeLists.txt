@@ -7,6 +7,7 @@ add_executable(test_io
   test_npy.cpp
   test_particle_source.cpp
   test_png_and_atomic.cpp
+  test_spatial_order.cpp
 )
 target_link_libraries(test_io PRIVATE vkinsitu_io GTest::gtest_main)
 gtest_discover_tests(test_io)

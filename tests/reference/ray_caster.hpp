@@ -2,6 +2,8 @@
 // Every pixel's center ray is intersected with every sphere (no bounding boxes, no culling
 // shortcuts), the nearest entry in front of the eye wins, ties go to the smaller index. Colours
 // use the same shading formulas as the shaders (shaders/common/shading.glsl compiled as C++).
+// With fast quality, the spheres the splat rule picks (style.hpp, evaluated in double) are one
+// pixel at their projected center instead.
 #pragma once
 
 #include <cstdint>

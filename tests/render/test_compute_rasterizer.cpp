@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "io/generators.hpp"
+#include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "tests/reference/ray_caster.hpp"
 #include "tests/support/image_compare.hpp"
@@ -65,16 +66,36 @@ TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {
   p.scalar.push_back(0.5);
   Scene s{"lattice_paths", p, full_request(p, 101, 77, View::Iso)};
   s.request.style.shading = Shading::Lambert;
-  uint64_t large_counts[3], i = 0;
+  uint64_t large_counts[4], i = 0;
   for (uint32_t threshold : {0u, 400u, 1u << 30}) {
     RasterOptions options;
     options.large_threshold = threshold;  // all large, mixed, all small
     large_counts[i++] = check_scene(s, options).counts.large;
   }
+  RasterOptions overflow;  // tile items run out: the rest go to the whole-particle list
+  overflow.large_threshold = 0;
+  overflow.large_tile_capacity = 7;
+  large_counts[i++] = check_scene(s, overflow).counts.large;
   EXPECT_EQ(large_counts[0], p.size());
   EXPECT_GT(large_counts[1], 0u);
   EXPECT_LT(large_counts[1], p.size());
   EXPECT_EQ(large_counts[2], 0u);
+  EXPECT_EQ(large_counts[3], p.size());
+}
+
+TEST_F(ComputeRasterizerTest, MortonOrderGivesTheSameImage) {
+  Particles p = random_particles(4000, 21);
+  Particles sorted = p;
+  sort_morton(sorted);
+  FrameRequest r = full_request(p, 90, 70, View::Iso);
+  for (ColorBy by : {ColorBy::Scalar, ColorBy::Id}) {
+    r.style.color_by = by;
+    ComputeRasterizer rasterizer(context());
+    Frame a = rasterizer.render(p, r), b = rasterizer.render(sorted, r);
+    EXPECT_EQ(a.ids, b.ids);
+    EXPECT_EQ(a.rgba, b.rgba);
+    EXPECT_EQ(a.depth, b.depth);
+  }
 }
 
 TEST_F(ComputeRasterizerTest, ComparisonDetectsAWrongImage) {

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The GPU tests of cuda_interop/ on an NVIDIA machine, from a build made elsewhere (default
+# build-cuda/, configured with -DCMAKE_CUDA_ARCHITECTURES=90) and the Vulkan loader and
+# validation layer debs in .gl/ (as ci/gpu-run.sh). Exactly what runs:
+#   1. ctest -L gpu                      (interop round trip, 1000-frame ordering, copy-in,
+#                                         CUDA combine vs CPU, GCG/GCC pipelines)
+#   2. compute-sanitizer (memcheck, racecheck, synccheck) on the interop and combine binaries
+#   3. bench_cuda_combine                (min GB/s vs cudaMemcpy D2D; target >= 0.8)
+# Output goes to $OUT (or out/). Exit status is non-zero if any step failed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD:-build-cuda}
+out=${OUT:-out}
+mkdir -p "$out"
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+if ! ls /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json >/dev/null 2>&1; then
+  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+fi
+build_root=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt")
+if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
+  mkdir -p "$(dirname "$build_root")" && ln -s "$(pwd)" "$build_root"
+fi
+export VKINSITU_DEVICE=gpu VKINSITU_VALIDATION=1
+status=0
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
+
+echo "== ctest -L gpu"
+ctest --test-dir "$build" -L gpu --output-on-failure --timeout 300 2>&1 | tee "$out/gpu_ctest.txt" | tail -30
+[ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+
+sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
+for tool in memcheck racecheck synccheck; do
+  for test in test_cuda_combine test_cuda_interop; do
+    echo "== compute-sanitizer --tool $tool $test"
+    # The 1000-frame loop is the same code 1000 times: under the sanitizer one frame is enough.
+    filter=$([ "$test" = test_cuda_interop ] && echo "--gtest_filter=-*Thousand*" || echo "")
+    "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" $filter \
+      > "$out/sanitizer_${tool}_${test}.txt" 2>&1 || status=1
+    tail -3 "$out/sanitizer_${tool}_${test}.txt"
+  done
+done
+
+echo "== bench_cuda_combine"
+"$build/tests/gpu/bench_cuda_combine" 268435456 | tee -a "$out/cuda_combine.jsonl" || status=1
+exit $status

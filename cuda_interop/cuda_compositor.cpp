@@ -1,0 +1,32 @@
+#include "cuda_interop/cuda_compositor.hpp"
+
+#include <memory>
+
+#include "cuda_interop/cuda_key_image.hpp"
+#include "cuda_interop/shared_keys.hpp"
+
+namespace vki::cuda {
+
+composite::KeyCompositor cuda_compositor(vk::Context& context) {
+  auto shared = std::make_shared<std::unique_ptr<SharedKeyBuffer>>();
+  composite::KeyCompositor compositor;
+  compositor.name = "cuda";
+  compositor.run = [&context, shared](composite::Transport& transport, vk::Buffer& keys,
+                                      uint32_t width, uint32_t height,
+                                      const composite::CompositeOptions& options, bool empty) {
+    std::unique_ptr<SharedKeyBuffer>& buffer = *shared;
+    if (!buffer || buffer->width() != width || buffer->height() != height)
+      buffer = std::make_unique<SharedKeyBuffer>(context, width, height);
+    buffer->copy_from(keys);
+    composite::CompositeStats stats;
+    {
+      CudaKeyImage image(buffer->keys(), width, height);  // synchronizes its work when done
+      stats = composite::run_composite(transport, image, options, empty);
+    }
+    buffer->copy_to(keys);
+    return stats;
+  };
+  return compositor;
+}
+
+}  // namespace vki::cuda

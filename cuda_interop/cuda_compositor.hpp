@@ -1,0 +1,18 @@
+// The CUDA combine backend as a sort-last compositor (composite::KeyCompositor): the rendered
+// keys go into a key buffer CUDA shares (one device copy), the executor combines there with
+// CudaKeyImage, and the composite is copied back for decode. Pipelines, by SortLastOptions:
+//   GCC — backend = CombineBackend::Cpu, transport host-mpi;
+//   GCG — compositor = cuda_compositor(context), transport host-mpi;
+//   GGG — compositor = cuda_compositor(context) over a GPU transport (not built yet).
+// All give bit-identical images (tests/gpu/test_cuda_combine.cpp checks the combine).
+#pragma once
+
+#include "composite/sort_last.hpp"
+
+namespace vki::cuda {
+
+// The compositor keeps its shared key buffer between frames (reallocated when the size changes);
+// `context` must outlive it.
+composite::KeyCompositor cuda_compositor(vk::Context& context);
+
+}  // namespace vki::cuda

@@ -1,0 +1,21 @@
+#include "cuda_interop/vulkan_device.hpp"
+
+#include "cuda_interop/cuda_devices.hpp"
+#include "util/error.hpp"
+#include "vk/device_info.hpp"
+
+namespace vki::cuda {
+
+std::string vulkan_device_request(int cuda_device) {
+  const CudaDevices found = cuda_devices();
+  VKI_REQUIRE(cuda_device >= 0 && static_cast<size_t>(cuda_device) < found.devices.size(),
+              UsageError,
+              "CUDA device " << cuda_device << " does not exist (CUDA sees " << found.devices.size()
+                             << " devices" << (found.unavailable_reason.empty() ? "" : ": ")
+                             << found.unavailable_reason << ")");
+  return "uuid:" + vk::uuid_string(found.devices[static_cast<size_t>(cuda_device)].uuid);
+}
+
+int cuda_device_count() { return static_cast<int>(cuda_devices().devices.size()); }
+
+}  // namespace vki::cuda

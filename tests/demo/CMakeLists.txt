@@ -1,0 +1,1 @@
+# tests/demo: filled in by its issue.

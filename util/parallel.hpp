@@ -1,0 +1,26 @@
+// Splits [0, n) into contiguous ranges run on up to one thread per core, for host loops over
+// millions of particles (conversion before upload). Small ranges stay on the calling thread,
+// where starting threads would cost more than the loop.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace vki {
+
+template <class Body>  // body(begin, end)
+void parallel_for(uint64_t n, const Body& body, uint64_t min_per_thread = 1 << 16) {
+  const uint64_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const uint64_t threads = std::clamp<uint64_t>(n / min_per_thread, 1, std::min<uint64_t>(cores, 16));
+  if (threads == 1) {
+    body(uint64_t{0}, n);
+    return;
+  }
+  std::vector<std::jthread> pool;
+  for (uint64_t t = 0; t < threads; ++t)
+    pool.emplace_back([&body, n, threads, t] { body(n * t / threads, n * (t + 1) / threads); });
+}
+
+}  // namespace vki
