@@ -37,6 +37,15 @@ VKI_DEM_HD inline int window_cell(const CellView& v, int gx, int gy, int gz) {
   return ((gz * v.n[1]) + gy) * v.n[0] + (gx - v.x_offset);
 }
 
+// Window cell of a position, as build() sorts particles: x outside the window clamps to its edge.
+VKI_DEM_HD inline int cell_of_position(const CellView& v, double x, double y, double z) {
+  const int x_last = v.x_offset + v.n[0] - 1;
+  int gx = cell_coordinate(x, v.inv_cell_size, v.global_n[0]);
+  gx = gx < v.x_offset ? v.x_offset : (gx > x_last ? x_last : gx);
+  return window_cell(v, gx, cell_coordinate(y, v.inv_cell_size, v.global_n[1]),
+                     cell_coordinate(z, v.inv_cell_size, v.global_n[2]));
+}
+
 class CellList {
  public:
   // A window covering global x cells [first_x, last_x] and the whole box in y and z.

@@ -47,9 +47,10 @@ class Simulation {
   uint64_t global_count();  // collective
   double kinetic_energy();  // translational + rotational, all ranks; collective
 
- private:
+  // What the force kernel gets for the current state (shared with the CUDA backend).
   StepParameters step_parameters() const;
 
+ private:
   DemConfig config_;
   DerivedParameters derived_;
   Domain& domain_;

@@ -80,9 +80,9 @@ void ComputeRasterizer::check_request(const FrameRequest& request) const {
                         << max_pixels() << " pixels per image ("
                         << context_.info().max_memory_allocation_size << " bytes per buffer)");
   if (graphics_pass_) graphics_pass_->check_extent(request.width, request.height);
-  VKI_REQUIRE(std::isfinite(request.splat_below_px) && request.splat_below_px >= 0, UsageError,
-              "--splat-below: expected a finite number of pixels >= 0, got "
-                  << request.splat_below_px);
+  VKI_REQUIRE(
+      std::isfinite(request.splat_below_px) && request.splat_below_px >= 0, UsageError,
+      "--splat-below: expected a finite number of pixels >= 0, got " << request.splat_below_px);
 }
 
 void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request,

@@ -1,8 +1,9 @@
 // The compute-shader sphere rasterizer (DESIGN.md, "Compute-shader rasterization first"). Each
 // sphere is projected by one thread; footprints up to `large_threshold` pixels are drawn by that
-// thread, bigger ones are cut into tiles that a second pass spreads over many workgroups. Every covered pixel gets the exact
-// ray-sphere entry distance and an atomicMin of its 64-bit key. A decode pass turns colour keys
-// into RGBA8 and depth on the device, so only the requested arrays are read back.
+// thread, bigger ones are cut into tiles that a second pass spreads over many workgroups. Every
+// covered pixel gets the exact ray-sphere entry distance and an atomicMin of its 64-bit key. A
+// decode pass turns colour keys into RGBA8 and depth on the device, so only the requested arrays
+// are read back.
 //
 // Positions reach the GPU relative to the eye: the host subtracts the eye in double precision
 // before converting to float32, which keeps scenes far from the origin precise.
@@ -25,8 +26,8 @@ Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphi
 
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;
-  uint32_t large_threshold = 1024;  // pixels in a footprint's box before the large pass takes it
-  uint32_t large_groups = 1024;     // workgroups of the large pass (enough to fill an H100)
+  uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
+  uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
 };
 

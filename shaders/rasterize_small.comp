@@ -22,8 +22,8 @@ void main() {
   vec3 c;
   ivec4 box;
   bool splatted = false, drawn = false;
-  bool splat_done = valid && p.splat_below > 0.0 &&
-                    splat(camera_center(sphere), sphere.w, index, splatted);
+  bool splat_done =
+      valid && p.splat_below > 0.0 && splat(camera_center(sphere), sphere.w, index, splatted);
   if (splat_done) {
     drawn = splatted;
   } else if (valid) {

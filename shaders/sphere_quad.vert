@@ -26,8 +26,8 @@ void main() {
   ivec4 box;
   // A splat is written here (atomicMin is idempotent, so six corners writing it cost reads only).
   bool splatted = false, drawn = false;
-  bool splat_done = valid && p.splat_below > 0.0 &&
-                    splat(camera_center(sphere), sphere.w, index, splatted);
+  bool splat_done =
+      valid && p.splat_below > 0.0 && splat(camera_center(sphere), sphere.w, index, splatted);
   if (splat_done) {
     drawn = splatted;
   } else if (valid) {

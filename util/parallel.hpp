@@ -13,7 +13,8 @@ namespace vki {
 template <class Body>  // body(begin, end)
 void parallel_for(uint64_t n, const Body& body, uint64_t min_per_thread = 1 << 16) {
   const uint64_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const uint64_t threads = std::clamp<uint64_t>(n / min_per_thread, 1, std::min<uint64_t>(cores, 16));
+  const uint64_t threads =
+      std::clamp<uint64_t>(n / min_per_thread, 1, std::min<uint64_t>(cores, 16));
   if (threads == 1) {
     body(uint64_t{0}, n);
     return;

@@ -10,17 +10,17 @@ struct RasterParams {
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer RasterParams {
 #endif
-  uint64_t spheres;     // vec4 per particle: x, y, z relative to `origin`, radius
-  uint64_t scalars;     // float per particle, or 0
-  uint64_t ids;         // uint global index per particle, or 0 (then the index itself)
-  uint64_t keys;        // uint64 per pixel, row-major, row 0 at the top
+  uint64_t spheres;      // vec4 per particle: x, y, z relative to `origin`, radius
+  uint64_t scalars;      // float per particle, or 0
+  uint64_t ids;          // uint global index per particle, or 0 (then the index itself)
+  uint64_t keys;         // uint64 per pixel, row-major, row 0 at the top
   uint64_t large_tiles;  // LargeTiles: (particle, first tile) items for the large-footprint pass
   uint64_t large_list;   // LargeList: whole particles for the large pass when large_tiles is full
-  uint64_t counters;    // RasterCounters
-  vec3 origin;          // subtracted from positions first (zero when the host rebased them)
-  float tan_x;          // half-width of the image plane at distance 1
-  vec3 right;           // camera basis in the particles' frame
-  float tan_y;          // half-height of the image plane at distance 1
+  uint64_t counters;     // RasterCounters
+  vec3 origin;           // subtracted from positions first (zero when the host rebased them)
+  float tan_x;           // half-width of the image plane at distance 1
+  vec3 right;            // camera basis in the particles' frame
+  float tan_y;           // half-height of the image plane at distance 1
   vec3 up;
   uint width;
   vec3 forward;

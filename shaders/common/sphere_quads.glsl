@@ -8,7 +8,8 @@
 VKI_SHARED_BEGIN
 
 // gl_VertexIndex is 32 bits: six vertices a sphere, so one draw takes at most this many spheres;
-// draw k passes firstInstance = k, and the sphere is gl_InstanceIndex * kSpheresPerDraw + vertex / 6.
+// draw k passes firstInstance = k, and the sphere is gl_InstanceIndex * kSpheresPerDraw + vertex
+// / 6.
 const uint kSpheresPerDraw = 1u << 28;
 
 // A ray distance t >= 0 (finite) as window depth in [2^-64, 1): the float's bits shifted right by
