@@ -35,6 +35,7 @@ DepthRange depth_range(std::span<const uint64_t> keys);
 class PixelCodec {
  public:
   PixelCodec(Codec codec, DepthRange range = {});
+  DepthRange range() const { return range_; }  // the agreed depth range (compact)
   Codec codec() const { return codec_; }
 
   // Compact only: projects colour keys onto what 4 bytes can carry. No-op for the others.

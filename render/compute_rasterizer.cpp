@@ -105,10 +105,8 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
                                << n << " particles");
   // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
   // distance from the eye, not of the distance from the origin.
+  prepare(request, n, frame);
   reserve(context_, spheres_, std::max<uint64_t>(n, 1) * 16, vk::MemoryIntent::DeviceLocal);
-  reserve(context_, large_list_, (n + 1) * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-  reserve(context_, large_tiles_, 8 + large_tile_capacity(request) * 8,
-          vk::MemoryIntent::DeviceLocal);
   const glm::dvec3 eye = request.camera.eye;
   spheres_.upload_generated(
       n * 16,
@@ -125,7 +123,8 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
         });
       },
       staging_);
-  if (particles.has_scalar() && request.style.color_by == ColorBy::Scalar) {
+  const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
+  if (with_scalars) {
     std::vector<float> scalars(particles.scalar.begin(), particles.scalar.end());
     reserve(context_, scalars_, std::max<uint64_t>(n, 1) * sizeof(float),
             vk::MemoryIntent::DeviceLocal);
@@ -137,13 +136,41 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
     ids_.upload(bytes_of(particles.global_index));
   }
   scalar_range_ = scalar_range(request.style, particles);
-  particle_count_ = n;
+  source_ = {spheres_.address(), with_scalars ? scalars_.address() : 0, glm::vec3(0.0f)};
+  frame.timings.upload_ms += ms_since(start);
+}
+
+void ComputeRasterizer::use_shared(const SharedSpheres& shared, const FrameRequest& request,
+                                   Frame& frame) {
+  check_request(request);
+  VKI_REQUIRE(shared.spheres && shared.spheres->size() >= shared.count * 16, UsageError,
+              "shared particle buffer of " << (shared.spheres ? shared.spheres->size() : 0)
+                                           << " bytes cannot hold " << shared.count
+                                           << " spheres (16 bytes each)");
+  VKI_REQUIRE(!shared.scalars || shared.scalars->size() >= shared.count * 4, UsageError,
+              "shared scalar buffer of " << shared.scalars->size() << " bytes cannot hold "
+                                         << shared.count << " float32 values");
+  VKI_REQUIRE(shared.count < UINT32_MAX, UsageError,
+              shared.count << " shared particles: at most " << UINT32_MAX - 1 << " per frame");
+  prepare(request, shared.count, frame);
+  has_ids_ = false;
+  scalar_range_ = shared.scalar_range;
+  // The shaders subtract `origin` from every position: the eye, in the buffer's frame.
+  source_ = {shared.spheres->address(), shared.scalars ? shared.scalars->address() : 0,
+             glm::vec3(request.camera.eye - shared.origin)};
+}
+
+void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, Frame& frame) {
+  reserve(context_, large_list_, (n + 1) * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+  reserve(context_, large_tiles_, 8 + large_tile_capacity(request) * 8,
+          vk::MemoryIntent::DeviceLocal);
   const uint64_t pixels = uint64_t{request.width} * request.height;
-  reserve(context_, keys_, pixels * sizeof(uint64_t), vk::MemoryIntent::DeviceLocal);
+  reserve(context_, keys_, pixels * sizeof(uint64_t),
+          options_.exportable_keys ? vk::MemoryIntent::Exportable : vk::MemoryIntent::DeviceLocal);
+  particle_count_ = n;
   frame.width = request.width;
   frame.height = request.height;
   frame.counts.input = n;
-  frame.timings.upload_ms += ms_since(start);
 }
 
 void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request) {
@@ -176,14 +203,14 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
   auto [scalar_lo, scalar_hi] = scalar_range_;
   glsl::RasterParams p{};
-  p.spheres = spheres_.address();
-  p.scalars = request.style.color_by == ColorBy::Scalar && scalars_ ? scalars_.address() : 0;
+  p.spheres = source_.spheres;
+  p.scalars = request.style.color_by == ColorBy::Scalar ? source_.scalars : 0;
   p.ids = has_ids_ ? ids_.address() : 0;
   p.keys = keys_.address();
   p.large_tiles = large_tiles_.address();
   p.large_list = large_list_.address();
   p.counters = counters_.address();
-  p.origin = glm::vec3(0.0f);
+  p.origin = source_.origin;
   p.tan_x = static_cast<float>(basis.tan_x);
   p.tan_y = static_cast<float>(basis.tan_y);
   p.right = glm::vec3(basis.right);

@@ -98,6 +98,37 @@ TEST_F(ComputeRasterizerTest, MortonOrderGivesTheSameImage) {
   }
 }
 
+TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
+  // Zero copy: float32 positions relative to an origin near the scene, in a buffer another API
+  // would write; the renderer reads them in place.
+  Particles p = random_particles(3000, 17);
+  const glm::dvec3 origin{0.5, 0.5, 0.5};
+  std::vector<float> packed, scalars;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Sphere& s = p.spheres[i];
+    for (double v : {s.x - origin.x, s.y - origin.y, s.z - origin.z, s.radius})
+      packed.push_back(static_cast<float>(v));
+    scalars.push_back(static_cast<float>(p.scalar[i]));
+  }
+  vk::Buffer spheres(context(), packed.size() * 4, vk::MemoryIntent::DeviceLocal);
+  vk::Buffer values(context(), scalars.size() * 4, vk::MemoryIntent::DeviceLocal);
+  spheres.upload(std::as_bytes(std::span(packed)));
+  values.upload(std::as_bytes(std::span(scalars)));
+  FrameRequest r = full_request(p, 96, 72, View::Iso);
+  r.style.color_by = ColorBy::Scalar;
+  ComputeRasterizer rasterizer(context());
+  Frame f;
+  rasterizer.use_shared({&spheres, &values, p.size(), origin, scalar_range(r.style, p)}, r, f);
+  rasterizer.render_keys(r, Payload::Color, f);
+  rasterizer.resolve(r, f);
+  rasterizer.render_keys(r, Payload::Id, f);
+  rasterizer.read_ids(f);
+  EXPECT_EQ(f.counts.input, p.size());
+  expect_matches_reference("shared_buffer", f, p, r);
+  SharedSpheres too_small{&spheres, nullptr, p.size() + 1, origin};
+  EXPECT_THROW(rasterizer.use_shared(too_small, r, f), UsageError);
+}
+
 TEST_F(ComputeRasterizerTest, ComparisonDetectsAWrongImage) {
   // The reference comparison must be able to fail: move one visible sphere and compare.
   Particles p = lattice_particles(4, 4, 4);
