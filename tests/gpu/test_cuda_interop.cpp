@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "cuda_interop/external_memory.hpp"
 #include "cuda_interop/frame_handoff.hpp"
 #include "cuda_interop/shared_keys.hpp"
 #include "cuda_interop/shared_particles.hpp"
@@ -123,6 +124,47 @@ TEST_F(CudaInterop, CudaWritesVulkanRendersCudaReadsKeys) {
   std::vector<uint64_t> back(reference.size(), 1);
   rasterizer.key_buffer().read(std::as_writable_bytes(std::span(back)));
   EXPECT_EQ(back, std::vector<uint64_t>(reference.size(), 0));
+}
+
+TEST_F(CudaInterop, ZeroCopyRenderFromSharedBuffersIntoCudaVisibleKeys) {
+  // Nothing is copied: Vulkan renders the buffer CUDA wrote, into a key buffer CUDA imports.
+  vk::Context& context = cuda_vulkan_context();
+  cuda::SharedParticles shared(context, {kCount, cuda::Precision::Float32, false});
+  cuda::FrameHandoff handoff(context);
+  handoff.begin_write(stream_, 1);
+  write_step(shared.positions_as<Float4>(), kCount, 3, kSide, stream_);
+  handoff.end_write(stream_, 1);
+  ASSERT_TRUE(handoff.wait_written(1, 10'000'000'000ull)) << "step 1 not signalled within 10 s";
+
+  FrameRequest r = request();
+  ComputeRasterizer rasterizer(context, RasterOptions{.exportable_keys = true});
+  Frame frame;
+  context.submit_and_wait([&](VkCommandBuffer cb) { shared.acquire(cb); });
+  rasterizer.use_shared({&shared.positions_buffer(), nullptr, kCount, glm::dvec3(0.0)}, r, frame);
+  rasterizer.render_keys(r, Payload::Id, frame);
+  context.submit_and_wait([&](VkCommandBuffer cb) { shared.release(cb); });
+  handoff.release(1);
+
+  cuda::CudaExternalBuffer keys(rasterizer.key_buffer());
+  std::vector<uint64_t> from_cuda(uint64_t{kSize} * kSize);
+  ASSERT_EQ(cudaMemcpy(from_cuda.data(), keys.data(), from_cuda.size() * 8, cudaMemcpyDeviceToHost),
+            cudaSuccess);
+  ComputeRasterizer host(context);
+  Frame expected;
+  host.upload(expected_particles(3), r, expected);
+  host.render_keys(r, Payload::Id, expected);
+  std::vector<uint64_t> reference(from_cuda.size());
+  host.key_buffer().read(std::as_writable_bytes(std::span(reference)));
+  uint64_t covered = 0, id_mismatch = 0;
+  for (size_t i = 0; i < reference.size(); ++i) {
+    covered += reference[i] != ~uint64_t{0};
+    id_mismatch += (reference[i] == ~uint64_t{0}) != (from_cuda[i] == ~uint64_t{0}) ||
+                   uint32_t(reference[i]) != uint32_t(from_cuda[i]);
+  }
+  EXPECT_GT(covered, reference.size() / 10);
+  // The host path rebases on the eye in double, the shared path in float32: IDs agree.
+  EXPECT_LE(id_mismatch, reference.size() / 1000)
+      << id_mismatch << " pixels show another particle than the host-uploaded render";
 }
 
 TEST_F(CudaInterop, ThousandFramesNeverTorn) {
