@@ -20,8 +20,8 @@ void check_mpi(int result, const char* what) {
 
 class MpiTransport : public Transport {
  public:
-  MpiTransport() {
-    check_mpi(MPI_Comm_dup(MPI_COMM_WORLD, &comm_), "MPI_Comm_dup");
+  explicit MpiTransport(MPI_Comm comm) {
+    check_mpi(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
   }
@@ -116,6 +116,9 @@ void MpiSession::abort(int status) {
   std::abort();
 }
 
-std::unique_ptr<Transport> make_mpi_transport() { return std::make_unique<MpiTransport>(); }
+std::unique_ptr<Transport> make_mpi_transport(const void* mpi_comm) {
+  return std::make_unique<MpiTransport>(mpi_comm ? *static_cast<const MPI_Comm*>(mpi_comm)
+                                                 : MPI_COMM_WORLD);
+}
 
 }  // namespace vki::composite

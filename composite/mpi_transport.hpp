@@ -23,7 +23,9 @@ class MpiSession {
   [[noreturn]] static void abort(int status);
 };
 
-// A transport over MPI_COMM_WORLD (duplicated, so our tags never meet the application's).
-std::unique_ptr<Transport> make_mpi_transport();
+// A transport over MPI_COMM_WORLD, or over the MPI_Comm that `mpi_comm` points to (an
+// MPI_Comm*: this header has no MPI types). The communicator is duplicated, so our tags never
+// meet the application's.
+std::unique_ptr<Transport> make_mpi_transport(const void* mpi_comm = nullptr);
 
 }  // namespace vki::composite

@@ -16,15 +16,8 @@ extern "C" vki_status vki_initialize_mpi(const vki_config* config, MPI_Comm comm
                      "already finalized");
   if (comm == MPI_COMM_NULL)
     return fail_call(VKI_ERROR_INVALID_ARGUMENT, "vki_initialize_mpi: comm is MPI_COMM_NULL");
-  // The host-mpi transport duplicates MPI_COMM_WORLD; other communicators need it to take one.
-  int same = MPI_UNEQUAL;
-  MPI_Comm_compare(comm, MPI_COMM_WORLD, &same);
-  if (same != MPI_IDENT && same != MPI_CONGRUENT)
-    return fail_call(VKI_ERROR_UNSUPPORTED,
-                     "vki_initialize_mpi: only communicators congruent with MPI_COMM_WORLD are "
-                     "supported so far");
   std::shared_ptr<vki::composite::Transport> transport;
-  vki_status made = guarded([&] { transport = vki::composite::make_mpi_transport(); });
+  vki_status made = guarded([&] { transport = vki::composite::make_mpi_transport(&comm); });
   if (made != VKI_OK) return made;
   return initialize_session(std::move(transport), config, context);
 }

@@ -13,8 +13,8 @@ extern "C" {
 
 /* Collective over comm: every rank of comm calls it. MPI must be initialized by the caller (and
  * finalized after vki_finalize). The communicator is duplicated, so vkinsitu's messages never
- * meet the simulation's. A bad config on one rank fails on every rank. For now comm must be
- * congruent with MPI_COMM_WORLD (other communicators: VKI_ERROR_UNSUPPORTED). */
+ * meet the simulation's. A bad config on one rank fails on every rank. Any intra-communicator
+ * works (a sub-communicator lets a part of the ranks visualize). */
 VKI_API vki_status vki_initialize_mpi(const vki_config* config, MPI_Comm comm,
                                       vki_context** context);
 

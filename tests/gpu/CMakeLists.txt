@@ -1,5 +1,6 @@
-# GPU tests: interop and CUDA combine on the GPU CUDA uses, labelled "gpu" (and "vulkan" where
-# Vulkan runs, with the validation layer on). Without a CUDA device every such test reports
+# GPU tests: interop and CUDA combine on the GPU CUDA uses, labelled "gpu" (one label only:
+# gtest_discover_tests flattens a label list into separate property arguments), with the
+# validation layer on. Without a CUDA device every such test reports
 # SKIPPED, never passed. The UUID selection rules need no GPU and always build.
 include(GoogleTest)
 
@@ -13,7 +14,7 @@ if(VKINSITU_CUDA)
     target_link_libraries(${name} PRIVATE vkinsitu_cuda vkinsitu_test_support GTest::gtest_main)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES ENVIRONMENT VKINSITU_VALIDATION=1 LABELS "gpu;vulkan"
+                         PROPERTIES ENVIRONMENT VKINSITU_VALIDATION=1 LABELS gpu
                                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
   endfunction()
 
