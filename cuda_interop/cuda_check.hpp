@@ -1,5 +1,6 @@
-// CUDA runtime errors as vki::Error, naming the call that failed. Only .cu files of cuda_interop/
-// include this (it pulls in cuda_runtime.h); checks are always on, release builds included.
+// CUDA runtime errors as vki::Error, naming the call that failed. Only CUDA code (cuda_interop/,
+// dem/cuda/) includes this (it pulls in cuda_runtime.h); checks are always on, release builds
+// included.
 #pragma once
 
 #include <cuda_runtime.h>

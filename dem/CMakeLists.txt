@@ -22,3 +22,15 @@ if(VKINSITU_MPI)
   target_link_libraries(vkinsitu_dem_mpi PUBLIC vkinsitu_dem MPI::MPI_C)
   target_compile_definitions(vkinsitu_dem_mpi PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
+
+# The CUDA backend: kernels (.cu, nvcc, C++17) run the shared per-particle functions; host code is
+# C++20. No FMA contraction in the kernels, so each operation rounds as it does on the CPU.
+if(VKINSITU_CUDA)
+  add_library(vkinsitu_dem_cuda STATIC cuda/cuda_simulation.cpp cuda/dem_kernels.cu)
+  target_link_libraries(vkinsitu_dem_cuda PUBLIC vkinsitu_dem CUDA::cudart_static)
+  target_compile_options(vkinsitu_dem_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
+
+  add_executable(bench_dem_cuda cuda/bench_dem_cuda.cpp)
+  target_link_libraries(bench_dem_cuda PRIVATE vkinsitu_dem_cuda nlohmann_json::nlohmann_json
+                                               CLI11::CLI11)
+endif()

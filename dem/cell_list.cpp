@@ -24,13 +24,8 @@ void CellList::build(const ParticleState& s) {
   const std::size_t count = s.total_count();
   cell_of_.resize(count);
   std::fill(start_.begin(), start_.end(), 0u);
-  const int x_first = view_.x_offset, x_last = view_.x_offset + view_.n[0] - 1;
   for (std::size_t i = 0; i < count; ++i) {
-    const int gx = std::clamp(cell_coordinate(s.x[i], view_.inv_cell_size, view_.global_n[0]),
-                              x_first, x_last);
-    const int gy = cell_coordinate(s.y[i], view_.inv_cell_size, view_.global_n[1]);
-    const int gz = cell_coordinate(s.z[i], view_.inv_cell_size, view_.global_n[2]);
-    cell_of_[i] = static_cast<uint32_t>(window_cell(view_, gx, gy, gz));
+    cell_of_[i] = static_cast<uint32_t>(cell_of_position(view_, s.x[i], s.y[i], s.z[i]));
     ++start_[cell_of_[i] + 1];
   }
   for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];

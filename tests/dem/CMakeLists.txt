@@ -29,3 +29,11 @@ if(VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
                        TIMEOUT 120 LABELS "dem;mpi" ENVIRONMENT "${_dem_mpi_env}"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
+
+# The CUDA backend against the CPU one, on the GPU CUDA uses: SKIPPED without a device.
+if(VKINSITU_CUDA)
+  add_executable(test_dem_cuda test_dem_cuda.cpp)
+  target_link_libraries(test_dem_cuda PRIVATE vkinsitu_dem_cuda GTest::gtest_main)
+  gtest_discover_tests(test_dem_cuda PROPERTIES LABELS gpu TIMEOUT 300
+                                                SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endif()

@@ -1,0 +1,76 @@
+// The DEM simulation on one CUDA device: the same step as dem::Simulation (cell list, forces with
+// tangential spring history, walls, gas jets, semi-implicit Euler) running the same per-particle
+// functions as kernels, with the particle state in device memory as structure-of-arrays:
+//   dem::SingleRankDomain domain;
+//   dem::CudaSimulation sim(config, domain);   // one rank only (several: UsageError)
+//   sim.advance(100);                           // enqueued on sim.stream(), no host sync
+//   sim.write_render_particles(xyzr, speed, origin, render_stream);  // device to device
+// Each particle's contacts are summed in the CPU's order (cell by cell, ascending id within a
+// cell), so results match the CPU backend up to the last bits of the device's sin/exp (gas).
+// This header carries no CUDA types: a stream is a CUstream_st* (what cudaStream_t points to).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/config.hpp"
+#include "dem/domain.hpp"
+#include "dem/initial_condition.hpp"
+#include "dem/particle_state.hpp"
+
+struct CUstream_st;
+
+namespace vki::dem {
+
+class CudaSimulation {
+ public:
+  // The default scene: config.particle_count particles on a jittered lattice.
+  CudaSimulation(const DemConfig& config, Domain& domain);
+  // Given particles, checked as dem::Simulation checks them; particle k gets global id k.
+  CudaSimulation(const DemConfig& config, Domain& domain,
+                 const std::vector<InitialParticle>& particles);
+  ~CudaSimulation();
+  CudaSimulation(const CudaSimulation&) = delete;
+  CudaSimulation& operator=(const CudaSimulation&) = delete;
+
+  void step();
+  void advance(uint64_t steps);
+
+  double time() const { return time_; }
+  uint64_t step_count() const { return steps_; }
+  const DemConfig& config() const { return config_; }
+  const DerivedParameters& parameters() const { return derived_; }
+  std::size_t local_count() const { return count_; }
+  // The stream every step is enqueued on; synchronize() waits for it.
+  CUstream_st* stream() const;
+  void synchronize() const;
+  std::size_t device_bytes() const;  // of the state, cell list and sort scratch
+
+  // Writes this step's particles, in id order, into caller-owned device memory on the caller's
+  // stream: xyzr gets 4 floats per particle (x, y, z relative to origin, radius; 16-byte
+  // aligned), speed (if not null) |v| per particle. Ordered after the steps enqueued so far and
+  // before any later one, without blocking the host.
+  void write_render_particles(float* xyzr, float* speed, const std::array<double, 3>& origin,
+                              CUstream_st* stream);
+
+  // The whole state copied to the host (waits for the steps enqueued so far); for tests.
+  ParticleState download() const;
+
+ private:
+  struct Device;
+
+  DemConfig config_;
+  DerivedParameters derived_;
+  std::size_t count_ = 0;
+  double time_ = 0.0;
+  uint64_t steps_ = 0;
+  std::unique_ptr<Device> device_;
+};
+
+// Name of the current CUDA device, or an Error when there is none.
+std::string cuda_device_name();
+
+}  // namespace vki::dem

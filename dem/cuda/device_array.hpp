@@ -1,0 +1,56 @@
+// A typed array in CUDA device memory with one owner (move-only), and the stream-ordered copies
+// between it and a host vector that the CUDA backend needs to upload and download its state.
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "cuda_interop/cuda_check.hpp"
+
+namespace vki::dem {
+
+template <typename T>
+class DeviceArray {
+ public:
+  DeviceArray() = default;
+  explicit DeviceArray(std::size_t count) : count_(count) {
+    if (count > 0) VKI_CUDA_CHECK(cudaMalloc(reinterpret_cast<void**>(&data_), bytes()));
+  }
+  DeviceArray(const DeviceArray&) = delete;
+  DeviceArray& operator=(const DeviceArray&) = delete;
+  DeviceArray(DeviceArray&& other) noexcept
+      : data_(std::exchange(other.data_, nullptr)), count_(std::exchange(other.count_, 0)) {}
+  DeviceArray& operator=(DeviceArray&& other) noexcept {
+    std::swap(data_, other.data_);
+    std::swap(count_, other.count_);
+    return *this;
+  }
+  ~DeviceArray() {
+    if (data_ != nullptr) cudaFree(data_);  // nothing to report from a destructor
+  }
+
+  T* data() const { return data_; }
+  std::size_t size() const { return count_; }
+  std::size_t bytes() const { return count_ * sizeof(T); }
+
+  // The host vector must hold size() values.
+  void upload(const std::vector<T>& host, cudaStream_t stream) {
+    VKI_REQUIRE(host.size() == count_, Error,
+                "dem: uploading " << host.size() << " values into a device array of " << count_);
+    VKI_CUDA_CHECK(cudaMemcpyAsync(data_, host.data(), bytes(), cudaMemcpyHostToDevice, stream));
+  }
+  // Resizes host; the values are there once the stream has synchronized.
+  void download(std::vector<T>& host, cudaStream_t stream) const {
+    host.resize(count_);
+    VKI_CUDA_CHECK(cudaMemcpyAsync(host.data(), data_, bytes(), cudaMemcpyDeviceToHost, stream));
+  }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t count_ = 0;
+};
+
+}  // namespace vki::dem
