@@ -9,7 +9,7 @@ packages=(
   libglm-dev libpng-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev
-  python3
+  python3 python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

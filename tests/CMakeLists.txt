@@ -6,7 +6,8 @@ include(GoogleTest)
 add_library(vkinsitu_test_support STATIC
   support/test_context.cpp
   support/image_compare.cpp
-  reference/ray_caster.cpp)
+  reference/ray_caster.cpp
+  reference/binned_ray_caster.cpp)
 target_link_libraries(vkinsitu_test_support PUBLIC vkinsitu_render GTest::gtest)
 target_include_directories(vkinsitu_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 
@@ -33,6 +34,7 @@ vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
 vkinsitu_vulkan_test(test_extremes render/test_extremes.cpp)
 vkinsitu_vulkan_test(test_graphics_renderer render/test_graphics_renderer.cpp)
 vkinsitu_vulkan_test(test_quality render/test_quality.cpp)
+vkinsitu_vulkan_test(test_binned_reference render/test_binned_reference.cpp)
 
 add_subdirectory(io)
 add_subdirectory(composite)

@@ -4,7 +4,7 @@
 #include <glm/geometric.hpp>
 #include <limits>
 
-#include "shaders/common/shading.glsl"
+#include "tests/reference/ray_geometry.hpp"
 
 namespace vki::test {
 namespace {
@@ -15,18 +15,6 @@ struct CameraSpaceSphere {
   bool valid;
   bool splat;  // fast quality: drawn as one pixel at its projected center
 };
-
-// Entry distance of the unit ray d into sphere (c, r), or -1: same contract as the shader's
-// ray_sphere_entry, evaluated in double precision.
-double entry_distance(const glm::dvec3& d, const glm::dvec3& c, double r) {
-  double b = glm::dot(c, d);
-  glm::dvec3 perpendicular = c - b * d;
-  double disc = r * r - glm::dot(perpendicular, perpendicular);
-  double len = glm::length(c);
-  double outside = (len - r) * (len + r);
-  if (disc < 0 || b <= 0 || outside <= 0) return -1;
-  return outside / (b + std::sqrt(disc));
-}
 
 }  // namespace
 
@@ -54,19 +42,9 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
   image.depth.assign(pixels, std::numeric_limits<double>::infinity());
   image.rgba.assign(pixels, style.background_rgba);
   image.clearance.assign(pixels, 1.0);
-  auto shade_pixel = [&](size_t p, size_t k, const glm::dvec3& d, const glm::dvec3& normal) {
-    float scalar = particles.has_scalar() ? static_cast<float>(particles.scalar[k]) : 0.0f;
-    glm::vec3 base = glsl::base_color(static_cast<uint32_t>(style.color_by), style.uniform_rgba,
-                                      static_cast<uint32_t>(k), scalar, static_cast<float>(lo),
-                                      hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.0f);
-    image.rgba[p] = glsl::pack_rgba8(
-        glsl::shade(static_cast<uint32_t>(style.shading), base, glm::vec3(normal), glm::vec3(d)));
-  };
   for (uint32_t j = 0; j < request.height; ++j) {
     for (uint32_t i = 0; i < request.width; ++i) {
-      double ndc_x = 2.0 * (i + 0.5) / request.width - 1.0;
-      double ndc_y = 1.0 - 2.0 * (j + 0.5) / request.height;
-      glm::dvec3 d = glm::normalize(glm::dvec3(ndc_x * basis.tan_x, ndc_y * basis.tan_y, 1.0));
+      glm::dvec3 d = pixel_ray(basis, i, j, request.width, request.height);
       size_t p = size_t{j} * request.width + i;
       for (size_t k = 0; k < spheres.size(); ++k) {
         if (!spheres[k].valid || spheres[k].splat) continue;
@@ -78,14 +56,9 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
       }
       if (image.ids[p] < 0) continue;
       size_t k = static_cast<size_t>(image.ids[p]);
-      const glm::dvec3 perpendicular = spheres[k].c - glm::dot(spheres[k].c, d) * d;
-      image.clearance[p] = std::sqrt(std::max(
-          0.0, 1.0 - glm::dot(perpendicular, perpendicular) / (spheres[k].r * spheres[k].r)));
-      glm::dvec3 normal =
-          glsl::normal_resolvable(float(spheres[k].r), float(glm::length(spheres[k].c)))
-              ? glm::normalize(image.depth[p] * d - spheres[k].c)
-              : -d;
-      shade_pixel(p, k, d, normal);
+      image.clearance[p] = clearance(d, spheres[k].c, spheres[k].r);
+      image.rgba[p] = reference_color(particles, style, {lo, hi}, k, spheres[k].c, spheres[k].r,
+                                      image.depth[p], d, false);
     }
   }
   // Splats, in index order so that on equal depths the smaller index stays.
@@ -101,8 +74,7 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
     image.depth[p] = t;
     image.ids[p] = static_cast<int64_t>(k);
     image.clearance[p] = 1.0;
-    glm::dvec3 d = c / t;
-    shade_pixel(p, k, d, -d);
+    image.rgba[p] = reference_color(particles, style, {lo, hi}, k, c, spheres[k].r, t, c / t, true);
   }
   return image;
 }
