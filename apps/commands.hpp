@@ -11,5 +11,6 @@ using Run = std::function<int()>;
 
 Run add_info_command(CLI::App& app);
 Run add_render_command(CLI::App& app);
+Run add_demo_command(CLI::App& app);
 
 }  // namespace vki::apps

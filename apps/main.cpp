@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
       "images of many ranks. Run `vkinsitu COMMAND --help` for a command's flags."};
   app.require_subcommand(1);
   std::map<CLI::App*, vki::apps::Run> commands;
-  for (auto add : {vki::apps::add_info_command, vki::apps::add_render_command}) {
+  for (auto add :
+       {vki::apps::add_info_command, vki::apps::add_render_command, vki::apps::add_demo_command}) {
     vki::apps::Run run = add(app);
     commands[app.get_subcommands({}).back()] = run;
   }
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     bool known = first == "-h" || first == "--help";
     for (auto& [command, run] : commands) known = known || command->get_name() == first;
     if (!known) {
-      std::fprintf(stderr, "vkinsitu: error: unknown %s '%s' (commands: info, render)\n",
+      std::fprintf(stderr, "vkinsitu: error: unknown %s '%s' (commands: info, render, demo)\n",
                    first[0] == '-' ? "option" : "command", first.c_str());
       return 2;
     }

@@ -14,12 +14,45 @@
 #ifdef VKINSITU_HAVE_MPI
 #include "composite/mpi_transport.hpp"
 #endif
+#ifdef VKINSITU_HAVE_CUDA
+#include "cuda_interop/cuda_devices.hpp"
+#include "cuda_interop/gpu_transports.hpp"
+#endif
 
 namespace vki::apps {
 
 #ifdef VKINSITU_HAVE_MPI
 int run_render_sort_last(const RenderFlags& f);
 #endif
+
+PipelineChoice choose_pipeline(const RenderFlags& f) {
+  const std::string& p = f.pipeline;
+  VKI_REQUIRE(p.empty() || p == "ggg" || p == "gcg" || p == "gcc", UsageError,
+              "--pipeline: expected ggg, gcg or gcc, got '" << p << "'");
+  const bool gpu_transport = !f.transport.empty() && f.transport != "host-mpi";
+  VKI_REQUIRE(p == "ggg" || !gpu_transport, UsageError,
+              "--transport " << f.transport << " carries device memory: it needs --pipeline ggg");
+  if (p.empty()) return {"host-mpi", f.combine};
+  if (p == "gcc") return {"host-mpi", "cpu"};
+  PipelineChoice choice{p == "gcg"            ? "host-mpi"
+                        : f.transport.empty() ? "cuda-ipc"
+                                              : f.transport,
+                        "cuda"};
+#ifdef VKINSITU_HAVE_CUDA
+  VKI_REQUIRE(p == "gcg" || cuda::is_gpu_transport(choice.transport), UsageError,
+              "--transport: expected " << cuda::gpu_transport_names()
+                                       << " for --pipeline ggg, got '" << f.transport << "'");
+  const cuda::CudaDevices found = cuda::cuda_devices();
+  VKI_REQUIRE(!found.devices.empty(), UsageError,
+              "--pipeline " << p << " combines with CUDA, which found no device: "
+                            << found.unavailable_reason << " (--pipeline gcc needs none)");
+#else
+  throw UsageError("--pipeline " + p +
+                   " combines with CUDA, and this vkinsitu was built without CUDA "
+                   "(-DVKINSITU_CUDA=ON); --pipeline gcc needs none");
+#endif
+  return choice;
+}
 
 namespace {
 
@@ -29,6 +62,7 @@ int run_render(const RenderFlags& f) {
 #endif
   Clock::time_point start = Clock::now();
   check_outputs(f);
+  choose_pipeline(f);              // vetted on one rank too, though nothing is composited there
   parse_extent(f.size, "--size");  // before the load, which may be slow
 
   Clock::time_point load_start = Clock::now();
@@ -96,6 +130,11 @@ Run add_render_command(CLI::App& app) {
   cmd->add_option("--gather", f->gather, "root: rank 0 writes the image; none: each rank its rows")
       ->capture_default_str();
   cmd->add_option("--combine", f->combine, "Combine backend: vulkan | cpu")->capture_default_str();
+  cmd->add_option("--pipeline", f->pipeline,
+                  "ggg: CUDA combine over a GPU transport; gcg: CUDA combine over host-mpi; "
+                  "gcc: CPU combine over host-mpi (overrides --combine)");
+  cmd->add_option("--transport", f->transport,
+                  "GGG's transport: cuda-ipc (default) | nccl | cuda-aware-mpi");
   cmd->add_flag("--json", f->json, "Print timings and counts as one JSON object");
   return [f]() { return run_render(*f); };
 }

@@ -22,8 +22,19 @@ struct RenderFlags {
   // Sort-last, under an MPI launcher:
   std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";
   std::string combine = "vulkan";
+  std::string pipeline, transport;  // empty: host-mpi with --combine
   bool json = false;
 };
+
+// What --pipeline and --transport resolve to: GGG = CUDA combine over a GPU transport (cuda-ipc
+// unless --transport says otherwise), GCG = CUDA combine over host-mpi, GCC = CPU combine over
+// host-mpi; without --pipeline, host-mpi with --combine. Throws UsageError for bad values, and
+// for the CUDA combine where CUDA is not built or no CUDA device is present.
+struct PipelineChoice {
+  std::string transport;  // host-mpi | cuda-ipc | nccl | cuda-aware-mpi
+  std::string combine;    // vulkan | cpu | cuda
+};
+PipelineChoice choose_pipeline(const RenderFlags& f);
 
 using Clock = std::chrono::steady_clock;
 inline double ms_since(Clock::time_point start) {

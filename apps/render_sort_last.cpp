@@ -15,6 +15,11 @@
 #include "composite/partition.hpp"
 #include "composite/sort_last.hpp"
 #include "util/error.hpp"
+#ifdef VKINSITU_HAVE_CUDA
+#include "cuda_interop/cuda_compositor.hpp"
+#include "cuda_interop/gpu_transports.hpp"
+#include "cuda_interop/vulkan_device.hpp"
+#endif
 
 namespace vki::apps {
 namespace {
@@ -89,10 +94,24 @@ std::string tile_path(const std::string& path, Region rows) {
       .string();
 }
 
-nlohmann::json composite_json(const SortLastFrame& out, const RenderFlags& f, int ranks) {
+#ifdef VKINSITU_HAVE_CUDA
+// The CUDA combine shares the rendered keys with CUDA device 0: Vulkan must render there.
+void require_vulkan_on_cuda_device(const vk::Context& context, const std::string& pipeline) {
+  const std::string cuda = cuda::vulkan_device_request(0);
+  const std::string vulkan = "uuid:" + vk::uuid_string(context.info().uuid);
+  VKI_REQUIRE(vulkan == cuda, UsageError,
+              "--pipeline " << pipeline << ": Vulkan renders on " << context.info().name << " ("
+                            << vulkan << "), which is not CUDA device 0 (" << cuda
+                            << "): choose it with --device " << cuda);
+}
+#endif
+
+nlohmann::json composite_json(const SortLastFrame& out, const RenderFlags& f,
+                              const PipelineChoice& pipeline, int ranks) {
   nlohmann::json rounds = nlohmann::json::array();
   for (const RoundStats& r : out.color.rounds)
     rounds.push_back({{"ms", r.ms},
+                      {"combine_ms", r.combine_ms},
                       {"bytes_sent", r.bytes_sent},
                       {"bytes_received", r.bytes_received},
                       {"empty_messages", r.empty_messages_sent},
@@ -106,11 +125,12 @@ nlohmann::json composite_json(const SortLastFrame& out, const RenderFlags& f, in
                         {"bytes_sent", r.bytes_sent},
                         {"bytes_received", r.bytes_received}});
   return {{"ranks", ranks},
-          {"transport", "host-mpi"},
+          {"pipeline", f.pipeline},
+          {"transport", pipeline.transport},
           {"strategy", f.strategy},
           {"codec", f.codec},
           {"partition", f.partition},
-          {"combine", f.combine},
+          {"combine", pipeline.combine},
           {"gather", f.gather},
           {"color_ms", out.color.total_ms},
           {"ids_ms", out.ids.total_ms},
@@ -121,8 +141,11 @@ nlohmann::json composite_json(const SortLastFrame& out, const RenderFlags& f, in
 int run(Transport& t, const RenderFlags& f) {
   Clock::time_point start = Clock::now();
   const int rank = t.rank(), ranks = t.size();
+  // Before `options`, so that it outlives the CUDA compositor's key buffer it shares.
+  std::unique_ptr<vk::Context> context;
   SortLastOptions options;
   Partition partition = Partition::None;
+  PipelineChoice pipeline;
   collectively(t, "checking the flags", [&] {
     check_outputs(f);
     options.composite.strategy = parse_strategy(f.strategy);
@@ -131,12 +154,15 @@ int run(Transport& t, const RenderFlags& f) {
     VKI_REQUIRE(f.gather == "root" || f.gather == "none", UsageError,
                 "--gather: expected root or none, got '" << f.gather << "'");
     options.composite.gather = f.gather == "root";
-    options.backend = parse_combine_backend(f.combine);
+    pipeline = choose_pipeline(f);
+    if (pipeline.combine != "cuda") options.backend = parse_combine_backend(pipeline.combine);
     partition = f.particles.find("{rank}") != std::string::npos ? Partition::None
                                                                 : parse_partition(f.partition);
     // A bad strategy/radix for this rank count is a flag error too: find it now.
     make_schedule(options.composite.strategy, ranks, rank, 1, options.composite.strategy_options);
   });
+
+  agree_same(t, "--pipeline and --transport", pipeline.transport + " " + pipeline.combine);
 
   Clock::time_point load_start = Clock::now();
   Particles loaded;
@@ -163,14 +189,25 @@ int run(Transport& t, const RenderFlags& f) {
       share.global_index[i] = static_cast<uint32_t>(offset + i);
   }
 
-  std::unique_ptr<vk::Context> context;
   std::unique_ptr<ComputeRasterizer> rasterizer;
   collectively(t, "opening the Vulkan device", [&] {
     context = std::make_unique<vk::Context>(vk::ContextOptions{f.device});
     rasterizer = std::make_unique<ComputeRasterizer>(
         *context, RasterOptions{.renderer = parse_renderer(f.renderer)});
   });
-  SortLastFrame out = render_sort_last(t, *context, *rasterizer, share, request, options);
+  std::unique_ptr<Transport> gpu_transport;
+#ifdef VKINSITU_HAVE_CUDA
+  if (pipeline.combine == "cuda") {
+    collectively(t, "matching the Vulkan device to CUDA",
+                 [&] { require_vulkan_on_cuda_device(*context, f.pipeline); });
+    options.compositor = cuda::cuda_compositor(*context);
+  }
+  if (pipeline.transport != "host-mpi")
+    gpu_transport = cuda::open_gpu_transport(pipeline.transport, t);
+#endif
+  Transport& composite_transport = gpu_transport ? *gpu_transport : t;
+  SortLastFrame out =
+      render_sort_last(composite_transport, *context, *rasterizer, share, request, options);
   collectively(t, "the Vulkan validation layer", [&] {
     VKI_REQUIRE(context->validation_messages() == 0, Error,
                 context->validation_messages() << " validation message(s); see above");
@@ -193,12 +230,15 @@ int run(Transport& t, const RenderFlags& f) {
   double total_ms = ms_since(start);
   if (f.json) {
     nlohmann::json j = frame_json(out_path, summary, context->info(), load_ms, encode_ms, total_ms);
-    j["composite"] = composite_json(out, f, ranks);
+    j["composite"] = composite_json(out, f, pipeline, ranks);
     std::cout << j.dump(2) << "\n";
   } else {
     print_summary(f, summary, context->info(), load_ms, encode_ms, total_ms);
-    std::printf("composite: %d ranks, %s, %s codec, %.2f ms (colour) + %.2f ms (ids)\n", ranks,
-                f.strategy.c_str(), f.codec.c_str(), out.color.total_ms, out.ids.total_ms);
+    std::printf(
+        "composite: %d ranks, %s, %s codec, %s combine over %s, %.2f ms (colour) + %.2f ms "
+        "(ids)\n",
+        ranks, f.strategy.c_str(), f.codec.c_str(), pipeline.combine.c_str(),
+        pipeline.transport.c_str(), out.color.total_ms, out.ids.total_ms);
   }
   return 0;
 }

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <memory>
 #include <string>
 
 #include "render/key.hpp"
@@ -35,31 +37,70 @@ DepthRange agree_depth_range(Transport& transport, KeyImage& image) {
   return all;
 }
 
-RoundStats run_round(Transport& transport, KeyImage& image, const Round& round, int tag,
-                     const PixelCodec& codec, bool skip_background) {
+// Host messages, for host transports over any combine backend: the keys of a sent region are
+// read out and encoded here; received messages go to KeyImage::receive.
+class HostMessages : public MessageStore {
+ public:
+  explicit HostMessages(KeyImage& image) : image_(image) {}
+  std::span<std::byte> receive_buffer(size_t bytes) override {
+    return buffers_.emplace_back(bytes);
+  }
+  std::span<const std::byte> encode(Region region, const PixelCodec& codec,
+                                    bool skip_background) override {
+    keys_.resize(image_.pixels(region));
+    image_.read(region, keys_);
+    std::vector<std::byte>& out = buffers_.emplace_back();
+    bool background = skip_background && std::all_of(keys_.begin(), keys_.end(), [](uint64_t k) {
+                        return k == kBackgroundKey;
+                      });
+    if (!background) codec.encode(keys_, out);
+    return out;
+  }
+  void receive(Region region, std::span<const std::byte> message, const PixelCodec& codec,
+               ReceiveMode mode) override {
+    image_.receive(region, message, codec, mode);
+  }
+  void end_round() override { buffers_.clear(); }
+
+ private:
+  KeyImage& image_;
+  std::deque<std::vector<std::byte>> buffers_;  // a deque: spans into it stay valid as it grows
+  std::vector<uint64_t> keys_;
+};
+
+// The messages a transport can carry: host ones, or the backend's device messages for a GPU
+// transport; a backend without them is an error on every rank.
+std::unique_ptr<MessageStore> message_store(Transport& transport, KeyImage& image) {
+  if (transport.memory() == MessageMemory::Host) return std::make_unique<HostMessages>(image);
+  std::unique_ptr<MessageStore> store;
+  collectively(transport, "opening device messages", [&] {
+    store = image.device_messages();
+    VKI_REQUIRE(store != nullptr, UsageError,
+                "the " << transport.name() << " transport moves device memory, but the "
+                       << image.backend()
+                       << " combine keeps its keys elsewhere: composite with the CUDA combine "
+                          "(--pipeline ggg)");
+  });
+  return store;
+}
+
+RoundStats run_round(Transport& transport, MessageStore& messages, KeyImage& image,
+                     const Round& round, int tag, const PixelCodec& codec, bool skip_background) {
   Clock::time_point start = Clock::now();
   RoundStats stats;
   std::vector<Request> requests;
-  std::vector<std::vector<std::byte>> buffers;
+  std::vector<std::span<std::byte>> received;
   requests.reserve(round.receives.size() + round.sends.size());
-  buffers.reserve(round.receives.size() + round.sends.size());
   for (const Receive& r : round.receives) {
-    buffers.emplace_back(codec.max_encoded_bytes(image.pixels(r.region)));
-    requests.push_back(transport.receive(r.peer, tag, buffers.back()));
+    received.push_back(messages.receive_buffer(codec.max_encoded_bytes(image.pixels(r.region))));
+    requests.push_back(transport.receive(r.peer, tag, received.back()));
   }
-  std::vector<uint64_t> keys;
   for (const Send& s : round.sends) {
-    keys.resize(image.pixels(s.region));
-    image.read(s.region, keys);
-    buffers.emplace_back();
-    bool background = skip_background && std::all_of(keys.begin(), keys.end(), [](uint64_t k) {
-                        return k == kBackgroundKey;
-                      });
-    if (!background) codec.encode(keys, buffers.back());
-    stats.bytes_sent += buffers.back().size();
+    std::span<const std::byte> message = messages.encode(s.region, codec, skip_background);
+    stats.bytes_sent += message.size();
     stats.messages_sent++;
-    stats.empty_messages_sent += background;
-    requests.push_back(transport.send(s.peer, tag, buffers.back()));
+    stats.empty_messages_sent += message.empty();
+    requests.push_back(transport.send(s.peer, tag, message));
   }
   for (size_t remaining = requests.size(); remaining > 0; --remaining) {
     Completion done = transport.wait_any(requests);
@@ -67,9 +108,12 @@ RoundStats run_round(Transport& transport, KeyImage& image, const Round& round, 
     const Receive& r = round.receives[done.index];
     stats.bytes_received += done.bytes;
     if (done.bytes == 0 && r.mode == ReceiveMode::Combine) continue;  // all background
-    image.receive(r.region, std::span(buffers[done.index]).first(done.bytes), codec, r.mode);
+    Clock::time_point combine_start = Clock::now();
+    messages.receive(r.region, received[done.index].first(done.bytes), codec, r.mode);
+    stats.combine_ms += ms_since(combine_start);
     stats.pixels_combined += image.pixels(r.region);
   }
+  messages.end_round();
   stats.ms = ms_since(start);
   return stats;
 }
@@ -142,11 +186,12 @@ CompositeStats run_composite(Transport& transport, KeyImage& image, const Compos
   PixelCodec codec(options.codec, range);
   if (options.codec == Codec::Compact) image.quantize(codec);
 
+  std::unique_ptr<MessageStore> messages = message_store(transport, image);
   CompositeStats stats;
   stats.participants = static_cast<int>(active.size());
   int tag = 0;
   for (const Round& round : schedule.rounds)
-    stats.rounds.push_back(run_round(transport, image, round, tag++, codec, true));
+    stats.rounds.push_back(run_round(transport, *messages, image, round, tag++, codec, true));
   stats.final_region = schedule.final_region;
   if (options.gather && ranks > 1) {
     // Every rank's final region follows from the same pure schedule function: no messages.
@@ -155,8 +200,9 @@ CompositeStats run_composite(Transport& transport, KeyImage& image, const Compos
       finals[r] = schedule_among(active, r, image.height(), options).final_region;
     // Copies must carry background too, so the gather never skips. Rows no rank owns (every
     // rank dropped out) stay as the root has them: background.
-    stats.rounds.push_back(run_round(transport, image, gather_round(finals, rank, options.root),
-                                     kGatherTag, codec, false));
+    stats.rounds.push_back(run_round(transport, *messages, image,
+                                     gather_round(finals, rank, options.root), kGatherTag, codec,
+                                     false));
     stats.final_region = rank == options.root ? Region{0, image.height()} : Region{};
   }
   stats.total_ms = ms_since(start);

@@ -1,5 +1,6 @@
 // The one executor: runs any schedule over any transport with any combine backend. Per round it
 // posts every receive, encodes and posts every send, then combines each message as it arrives.
+// Messages are host buffers, or device buffers of the combine backend for a GPU transport.
 // A region that is all background travels as an empty message, which the receiver skips.
 #pragma once
 
@@ -24,6 +25,7 @@ struct CompositeOptions {
 
 struct RoundStats {
   double ms = 0;
+  double combine_ms = 0;  // decoding and combining received messages; the rest is encode + transfer
   uint64_t bytes_sent = 0, bytes_received = 0;
   uint64_t messages_sent = 0, empty_messages_sent = 0;
   uint64_t pixels_combined = 0;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -12,6 +13,25 @@
 #include "composite/schedule.hpp"
 
 namespace vki::composite {
+
+// How one combine backend makes and consumes a round's messages. The executor encodes host
+// messages itself; a backend whose keys live in device memory provides a store of device
+// messages for the GPU transports (Transport::memory() == Device), so keys never cross to the
+// host. Buffers stay valid until end_round(); each receive buffer is its own device allocation,
+// because cuda-ipc exports it by handle (cudaIpcGetMemHandle names whole allocations).
+class MessageStore {
+ public:
+  virtual ~MessageStore() = default;
+  // Room for one received message of at most `bytes`.
+  virtual std::span<std::byte> receive_buffer(size_t bytes) = 0;
+  // The message that sends `region`: empty when `skip_background` and it is all background.
+  virtual std::span<const std::byte> encode(Region region, const PixelCodec& codec,
+                                            bool skip_background) = 0;
+  // Decodes a received message (in a receive_buffer) into `region`: min-combined or copied.
+  virtual void receive(Region region, std::span<const std::byte> message, const PixelCodec& codec,
+                       ReceiveMode mode) = 0;
+  virtual void end_round() = 0;  // the round's buffers may be reused
+};
 
 class KeyImage {
  public:
@@ -29,6 +49,9 @@ class KeyImage {
   virtual void quantize(const PixelCodec& codec) = 0;
   // All finite depths, for the compact codec's agreed range.
   virtual DepthRange depth_range() = 0;
+  // Messages in the image's device memory, for GPU transports; nullptr where the keys do not
+  // live in device memory (cpu, vulkan).
+  virtual std::unique_ptr<MessageStore> device_messages() { return nullptr; }
 
   uint64_t pixels(Region region) const { return uint64_t{region.rows()} * width(); }
 };

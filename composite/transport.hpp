@@ -2,7 +2,7 @@
 // non-blocking point-to-point sends and receives, waiting for any of them, and one collective
 // (all_gather) that ranks use to agree on success and configuration before any exchange.
 // Implementations: `local` (virtual ranks in one process, local_transport.hpp) and `host-mpi`
-// (mpi_transport.hpp); GPU transports plug in behind the same interface.
+// (mpi_transport.hpp); the GPU transports (cuda_interop/gpu_transports.hpp) carry device memory.
 #pragma once
 
 #include <cstddef>
@@ -14,6 +14,11 @@
 #include "util/error.hpp"
 
 namespace vki::composite {
+
+// Where the bytes of a transport's messages live. A Device transport (cuda-ipc, nccl,
+// cuda-aware-mpi) takes and fills device pointers, so the executor asks the combine backend for
+// its device messages (KeyImage::device_messages) instead of encoding on the host.
+enum class MessageMemory { Host, Device };
 
 using Request = int64_t;  // transport-defined handle; kNoRequest once completed
 constexpr Request kNoRequest = -1;
@@ -29,6 +34,7 @@ class Transport {
   virtual int rank() const = 0;
   virtual int size() const = 0;
   virtual const char* name() const = 0;
+  virtual MessageMemory memory() const { return MessageMemory::Host; }
 
   // `bytes` must stay valid until the request completes. A receive's span is its capacity; the
   // message may be shorter (Completion::bytes), never longer.

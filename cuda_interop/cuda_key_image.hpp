@@ -30,6 +30,7 @@ class CudaKeyImage : public composite::KeyImage {
                const composite::PixelCodec& codec, composite::ReceiveMode mode) override;
   void quantize(const composite::PixelCodec& codec) override;
   composite::DepthRange depth_range() override;
+  std::unique_ptr<composite::MessageStore> device_messages() override;  // device_messages.cpp
 
   uint64_t* keys(composite::Region region) const;  // device pointer to the region's first key
 

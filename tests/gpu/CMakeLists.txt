@@ -7,6 +7,10 @@ include(GoogleTest)
 add_executable(test_vulkan_by_uuid test_vulkan_by_uuid.cpp)
 target_link_libraries(test_vulkan_by_uuid PRIVATE vkinsitu_vk GTest::gtest_main)
 gtest_discover_tests(test_vulkan_by_uuid)
+# The executor's device-message seam of the GPU transports, on the host: needs no GPU.
+add_executable(test_device_message_seam test_device_message_seam.cpp)
+target_link_libraries(test_device_message_seam PRIVATE vkinsitu_composite GTest::gtest_main)
+gtest_discover_tests(test_device_message_seam)
 
 if(VKINSITU_CUDA)
   function(vkinsitu_gpu_test name)
@@ -21,6 +25,18 @@ if(VKINSITU_CUDA)
   vkinsitu_gpu_test(test_cuda_interop test_cuda_interop.cpp simulation_kernels.cu)
   vkinsitu_gpu_test(test_cuda_combine test_cuda_combine.cpp)
   vkinsitu_gpu_test(test_cuda_pipelines test_cuda_pipelines.cpp)
+  vkinsitu_gpu_test(test_device_messages test_device_messages.cpp)
+
+  # The pipelines under mpirun on the GPU: P = 1..8 ranks sharing it, every pipeline and GPU
+  # transport byte-identical to one rank. Exit 77 (skipped) without a CUDA device.
+  find_program(VKINSITU_GPU_MPIEXEC NAMES mpirun mpiexec)
+  if(VKINSITU_MPI AND VKINSITU_GPU_MPIEXEC)
+    add_test(NAME gpu_mpi_pipelines
+             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_gpu_mpi_pipelines.py
+                     $<TARGET_FILE:vkinsitu> ${VKINSITU_GPU_MPIEXEC})
+    set_tests_properties(gpu_mpi_pipelines PROPERTIES LABELS "gpu;vulkan;mpi" TIMEOUT 900
+                         SKIP_RETURN_CODE 77)
+  endif()
 
   add_executable(bench_cuda_combine bench_cuda_combine.cpp)
   target_link_libraries(bench_cuda_combine PRIVATE vkinsitu_cuda)

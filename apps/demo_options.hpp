@@ -1,0 +1,43 @@
+// The flags of `vkinsitu demo` and the run they describe: the fluidized bed (dem::DemConfig scaled
+// to the particle count), how many steps, which steps are visualized, and the vki_config the
+// in situ API renders with. Defaults depend on the Vulkan device the run resolves to: a discrete
+// GPU gets a bigger bed and image than lavapipe (docs/demo.md says how they were chosen).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "dem/config.hpp"
+#include "vkinsitu/vkinsitu.h"
+
+namespace vki::apps {
+
+// As typed; empty means "the default for this device".
+struct DemoFlags {
+  std::string particles, steps, every, size, threads;
+  std::string out = "out", device = "auto", backend = "cpu";
+  std::string camera, view, shading = "phong", scalar_range, strategy = "auto", codec = "exact";
+  std::string pipeline = "auto";
+  bool async = false, json = false, no_video = false;
+};
+
+struct DemoPlan {
+  dem::DemConfig dem;
+  uint64_t steps = 0, every = 0;
+  unsigned threads = 1;  // DEM threads per rank
+  vki_config vis{};      // output = <out>/frame_{step:06}.png
+  std::string out_dir, device_name;
+  bool gpu_defaults = false, async = false, json = false, video = true;
+};
+
+// Throws UsageError naming the flag for every bad value, before anything is written or run.
+// `gpu` says whether every rank resolved --device to a discrete GPU; `ranks_per_node` splits the
+// cores between the ranks of one node when --threads is not given.
+DemoPlan make_demo_plan(const DemoFlags& flags, bool gpu, const std::string& device_name,
+                        unsigned ranks_per_node);
+
+// The bed for `particles`: the default 20 000-particle scene scaled by (particles / 20 000)^(1/3)
+// in every direction, with jets in proportion, so a bigger run is the same bed, wider and deeper.
+dem::DemConfig fluidized_bed(uint64_t particles);
+
+}  // namespace vki::apps

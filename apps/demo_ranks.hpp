@@ -1,0 +1,39 @@
+// The ranks a demo runs on: this process alone, or every rank of MPI_COMM_WORLD under an MPI
+// launcher. The demo owns MPI (it is the simulation): it initializes MPI with the thread level
+// --async needs and hands the in situ API and the DEM their communicators. The few collective
+// operations the run needs beyond the DEM's and the API's own are here, so the demo's loop reads
+// the same on one rank and on many.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "dem/domain.hpp"
+#include "vkinsitu/vkinsitu.hpp"
+
+namespace vki::apps {
+
+class DemoRanks {
+ public:
+  virtual ~DemoRanks() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  virtual unsigned per_node() const = 0;  // ranks sharing this node's cores
+  virtual dem::Domain& domain() = 0;
+  // Collective: the in situ context over these ranks.
+  virtual vkinsitu::Context open(const vki_config& config) = 0;
+  // Collective: true on every rank when `value` is true on every rank.
+  virtual bool all(bool value) = 0;
+  // Collective: each element replaced by its maximum over the ranks.
+  virtual void max(std::vector<double>& values) = 0;
+};
+
+// One rank, no MPI.
+std::unique_ptr<DemoRanks> single_rank();
+
+// MPI_COMM_WORLD. `threads`: the in situ API will be called from a second thread while the DEM
+// exchanges halos (--async), which needs MPI_THREAD_MULTIPLE; without it this throws UsageError
+// on every rank. Finalizes MPI when destroyed. Null when built without MPI.
+std::unique_ptr<DemoRanks> mpi_ranks(bool threads);
+
+}  // namespace vki::apps

@@ -1,0 +1,74 @@
+// Hands the DEM's particles to the in situ API at the visualized steps, synchronously or, with
+// --async, on a render thread from a snapshot (a copy of the arrays) while the main thread steps
+// on. Synchronous frames attach the simulation's own position and radius arrays (no copy; only
+// the speed, the colour scalar, is computed). Either way the main thread's cost is measured the
+// same way: hidden time = (sum of visualize times) - (time the main thread waited for them).
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dem/simulation.hpp"
+#include "vkinsitu/vkinsitu.hpp"
+
+namespace vki::apps {
+
+// This rank's totals over every frame, in milliseconds.
+struct VisTotals {
+  uint64_t frames = 0;
+  double snapshot_ms = 0;  // main thread: speeds (and, async, the copy of the arrays)
+  double prepare_ms = 0, render_ms = 0, composite_ms = 0, write_ms = 0;  // vki_frame_stats
+  double visualize_ms = 0;  // vki_visualize calls, whole
+  double waited_ms = 0;     // main thread blocked on them (all of visualize_ms when synchronous)
+  double bytes_sent = 0, bytes_received = 0, validation_messages = 0;
+};
+
+class DemoVisualizer {
+ public:
+  DemoVisualizer(vkinsitu::Context& context, bool async);
+  ~DemoVisualizer();
+  DemoVisualizer(const DemoVisualizer&) = delete;
+  DemoVisualizer& operator=(const DemoVisualizer&) = delete;
+
+  // Collective. Synchronous: renders now. Async: waits for the previous frame, snapshots, returns.
+  // Rethrows a failed frame's vkinsitu::Error.
+  void visualize(const dem::Simulation& simulation, int64_t step);
+  // Waits for the frame in flight; rethrows its error.
+  void finish();
+
+  const VisTotals& totals() const { return totals_; }
+  // The PNGs written, in order (rank 0; empty elsewhere).
+  const std::vector<std::string>& frames() const { return frames_; }
+
+ private:
+  struct Snapshot {
+    std::vector<double> x, y, z, radius, speed;
+  };
+  void capture(const dem::Simulation& simulation, bool copy);
+  void render(int64_t step);  // attach the snapshot's arrays, visualize, account
+  void wait_idle();           // main thread, async
+  void render_loop();         // the render thread
+
+  vkinsitu::Context& context_;
+  Snapshot snapshot_;
+  vki_particle_arrays arrays_{};
+  VisTotals totals_;
+  std::vector<std::string> frames_;
+
+  // Async only. The mutex guards the job, the flags, the error and totals_ / frames_ while the
+  // render thread runs.
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<int64_t> job_;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace vki::apps

@@ -1,0 +1,17 @@
+// The `cuda-ipc` transport: processes on one node, on one GPU or several, exchange messages by
+// device copies. The receiver exports its receive buffer (cudaIpcGetMemHandle) and sends the
+// handle over `control`; the sender opens it, copies its message in (cudaMemcpyAsync, peer to
+// peer across GPUs), closes it and sends the byte count back. The receiver frees or reuses its
+// buffer only after that reply, when no peer holds it open any more.
+#pragma once
+
+#include <memory>
+
+#include "composite/transport.hpp"
+
+namespace vki::cuda {
+
+// Not collective; `control` must outlive the result.
+std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control);
+
+}  // namespace vki::cuda
