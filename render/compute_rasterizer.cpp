@@ -25,6 +25,8 @@ struct DecodePush {
   uint32_t pixels, background_rgba;
 };
 
+static_assert(sizeof(glsl::RasterCounters) == 16, "counter_slot() in raster.glsl strides 16 bytes");
+
 constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kDecodeGroup = 256;
 
 template <class T>
@@ -45,7 +47,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t))),
       large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
-      counters_(context, sizeof(glsl::RasterCounters), vk::MemoryIntent::Readback),
+      counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
+                vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
@@ -241,8 +244,14 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     timestamps.write(cb, 1);
   });
   if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
-  glsl::RasterCounters counters;
-  std::memcpy(&counters, counters_.mapped(), sizeof counters);
+  glsl::RasterCounters slots[glsl::kCounterSlots], counters{};
+  std::memcpy(slots, counters_.mapped(), sizeof slots);
+  for (const glsl::RasterCounters& c : slots) {
+    counters.skipped += c.skipped;
+    counters.culled += c.culled;
+    counters.large += c.large;
+    counters.splats += c.splats;
+  }
   frame.counts.skipped = counters.skipped;
   frame.counts.culled = counters.culled;
   frame.counts.large = counters.large;

@@ -38,7 +38,7 @@ void main() {
   uint larges = subgroupBallotBitCount(subgroupBallot(large));
   uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
   if (subgroupElect()) {
-    RasterCounters counters = RasterCounters(p.counters);
+    RasterCounters counters = counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID);
     if (skipped > 0u) atomicAdd(counters.skipped, skipped);
     if (culled > 0u) atomicAdd(counters.culled, culled);
     if (larges > 0u) atomicAdd(counters.large, larges);

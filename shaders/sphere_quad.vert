@@ -34,7 +34,7 @@ void main() {
     drawn = sphere_footprint(sphere, c, box);
   }
   if (corner == 0u) {
-    RasterCounters counters = RasterCounters(p.counters);
+    RasterCounters counters = counter_slot(index);
     if (!valid) atomicAdd(counters.skipped, 1u);
     if (valid && !drawn) atomicAdd(counters.culled, 1u);
     if (splatted) atomicAdd(counters.splats, 1u);

@@ -37,6 +37,11 @@ uvec2 footprint_tiles(ivec4 box) {
 layout(push_constant, scalar) uniform Push { RasterParams params; }
 pc;
 
+// The counter slot `n` (any number: it is reduced modulo kCounterSlots).
+RasterCounters counter_slot(uint n) {
+  return RasterCounters(pc.params.counters + uint64_t(n % kCounterSlots) * 16ul);
+}
+
 bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }
 
 // What the renderers draw; the rest is skipped and counted.

@@ -39,7 +39,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   float pixels_per_tan;      // height / (2 tan_y): projected size in pixels at distance 1
 };
 
-// Counters the passes accumulate, read back for the frame statistics.
+// Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
+// the host sums, so that millions of threads do not serialize on one address.
 #ifdef __cplusplus
 struct RasterCounters {
 #else
@@ -55,6 +56,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounte
 // 256-thread workgroup), kTilesPerItem tiles of one footprint per work item.
 const uint kTileSide = 16u;
 const uint kTilesPerItem = 16u;
+
+const uint kCounterSlots = 64u;
 
 const uint kPayloadColor = 0u;
 const uint kPayloadId = 1u;
