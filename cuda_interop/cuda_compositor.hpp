@@ -11,8 +11,8 @@
 
 namespace vki::cuda {
 
-// The compositor keeps its shared key buffer between frames (reallocated when the size changes);
-// `context` must outlive it.
+// The compositor keeps a shared key buffer per rendered key buffer between frames (reallocated
+// when the size changes), so virtual ranks may share it; `context` must outlive it.
 composite::KeyCompositor cuda_compositor(vk::Context& context);
 
 }  // namespace vki::cuda

@@ -78,7 +78,9 @@ def render(vkinsitu, mpirun, work, name, ranks, extra, gpu):
 
 
 def cuda_present(vkinsitu):
-    rc, log = run([vkinsitu, "info", "--json"], None, single_env(False))
+    e = single_env(False)
+    del e["VKINSITU_DEVICE"]  # info lists CUDA devices whatever Vulkan device is there
+    rc, log = run([vkinsitu, "info", "--json"], None, e)
     try:
         return rc == 0 and len(json.loads(log[log.index("{"):log.rindex("}") + 1])
                                .get("cuda", {}).get("devices", [])) > 0
