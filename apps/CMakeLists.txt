@@ -6,6 +6,8 @@ target_sources(vkinsitu PRIVATE demo_command.cpp demo_options.cpp demo_progress.
 target_link_libraries(vkinsitu PRIVATE vkinsitu_dem vkinsitu::vkinsitu)
 if(VKINSITU_CUDA)
   target_link_libraries(vkinsitu PRIVATE vkinsitu_cuda)
+  target_sources(vkinsitu PRIVATE demo_cuda.cpp)  # `demo --backend cuda`
+  target_link_libraries(vkinsitu PRIVATE vkinsitu_dem_cuda)
 endif()
 if(VKINSITU_MPI)
   target_sources(vkinsitu PRIVATE render_sort_last.cpp demo_ranks_mpi.cpp)

@@ -1,9 +1,10 @@
-// `vkinsitu demo`: the fluidized bed (dem/) stepped on the CPU and visualized in situ through the
-// public C++ API (vkinsitu.hpp), every K steps, into <out>/frame_<step>.png (and demo.mp4 when
-// ffmpeg is present), with a progress bar and a closing table of where the time went. Under an
-// MPI launcher every rank steps its slab of the bed and the frames are composited sort-last.
-// Flags are checked before anything runs or is written; every failure after that is collective
-// (the API agrees on errors; everything else here is the same on every rank), so no rank hangs.
+// `vkinsitu demo`: the fluidized bed (dem/) stepped on the CPU (or the GPU: demo_cuda.hpp) and
+// visualized in situ through the public C++ API (vkinsitu.hpp), every K steps, into
+// <out>/frame_<step>.png (and demo.mp4 when ffmpeg is present), with a progress bar and a closing
+// table of where the time went. Under an MPI launcher every rank steps its slab of the bed and the
+// frames are composited sort-last. Flags are checked before anything runs or is written; every
+// failure after that is collective (the API agrees on errors; everything else here is the same on
+// every rank), so no rank hangs.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +16,9 @@
 #include "apps/demo_report.hpp"
 #include "apps/demo_video.hpp"
 #include "apps/demo_visualizer.hpp"
+#ifdef VKINSITU_HAVE_CUDA
+#include "apps/demo_cuda.hpp"
+#endif
 #include "util/error.hpp"
 #include "vk/context.hpp"
 #include "vk/device_select.hpp"
@@ -66,14 +70,38 @@ void take_maximum(DemoRanks& ranks, DemoReport& r) {
   for (size_t i = 0; i < values.size(); ++i) *fields[i] = values[i];
 }
 
-int run_demo(const DemoFlags& f) {
-  std::unique_ptr<DemoRanks> ranks = open_ranks(f.async);
+// The DEM on the CPU (every rank its slab), handing its arrays to the API at visualized steps.
+void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visualizer,
+                 DemoProgress& progress, double& simulation_ms) {
+  dem::Simulation simulation(plan.dem, ranks.domain(), plan.threads);
+  visualizer.visualize(simulation, 0);
+  for (uint64_t step = 1; step <= plan.steps; ++step) {
+    const Clock::time_point step_start = Clock::now();
+    simulation.step();
+    simulation_ms += ms_since(step_start);
+    if (step % plan.every == 0) visualizer.visualize(simulation, static_cast<int64_t>(step));
+    progress.update(step, step / plan.every + 1);
+  }
+}
+
+int run_demo(const DemoFlags& flags) {
+  std::unique_ptr<DemoRanks> ranks = open_ranks(flags.async);
+  DemoMachine machine;
+#ifdef VKINSITU_HAVE_CUDA
+  machine.cuda = cuda_machine();
+#endif
+  DemoFlags f = flags;
+#ifdef VKINSITU_HAVE_CUDA
+  if (machine.cuda && wants_cuda(f, true)) f.device = cuda_vulkan_device(f.device);
+#endif
   const vk::DeviceInfo device = resolve_device(f.device);
-  const bool gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
-  const DemoPlan plan = make_demo_plan(f, gpu, device.name, ranks->per_node());
+  machine.gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
+  machine.device_name = device.name;
+  machine.ranks_per_node = ranks->per_node();
+  machine.ranks = ranks->size();
+  const DemoPlan plan = make_demo_plan(f, machine);
   make_out_dir(*ranks, plan.out_dir);
 
-  dem::Simulation simulation(plan.dem, ranks->domain(), plan.threads);
   vkinsitu::Context context = ranks->open(plan.vis);
   DemoReport report;
   report.plan = &plan;
@@ -82,14 +110,12 @@ int run_demo(const DemoFlags& f) {
     DemoVisualizer visualizer(context, plan.async);
     DemoProgress progress(plan.steps, ranks->rank() == 0);
     const Clock::time_point start = Clock::now();
-    visualizer.visualize(simulation, 0);
-    for (uint64_t step = 1; step <= plan.steps; ++step) {
-      const Clock::time_point step_start = Clock::now();
-      simulation.step();
-      report.simulation_ms += ms_since(step_start);
-      if (step % plan.every == 0) visualizer.visualize(simulation, static_cast<int64_t>(step));
-      progress.update(step, step / plan.every + 1);
-    }
+#ifdef VKINSITU_HAVE_CUDA
+    if (plan.cuda)
+      run_cuda_bed(plan, ranks->domain(), context, visualizer, progress, report.simulation_ms);
+    else
+#endif
+      run_cpu_bed(plan, *ranks, visualizer, progress, report.simulation_ms);
     visualizer.finish();
     report.wall_ms = ms_since(start);
     progress.finish(plan.steps / plan.every + 1);
@@ -118,7 +144,8 @@ Run add_demo_command(CLI::App& app) {
       "demo", "Run the DEM fluidized bed and visualize it in situ (mpirun -np P: distributed)");
   auto f = std::make_shared<DemoFlags>();
   cmd->add_option("--particles", f->particles,
-                  "Particle count (default: 20000 on lavapipe, 200000 on a discrete GPU)");
+                  "Particle count (default: 20000 on lavapipe, 200000 on a discrete GPU, "
+                  "2000000 with --backend cuda)");
   cmd->add_option("--steps", f->steps, "DEM steps (default: 8000 on lavapipe, 3000 on a GPU)");
   cmd->add_option("--every", f->every,
                   "Visualize every K steps (default: 100 on lavapipe, 30 on a GPU)");
@@ -126,8 +153,8 @@ Run add_demo_command(CLI::App& app) {
   cmd->add_option("--out", f->out, "Directory for the frames (created)")->capture_default_str();
   cmd->add_option("--device", f->device, "auto | gpu | cpu | INDEX (or VKINSITU_DEVICE)")
       ->capture_default_str();
-  cmd->add_option("--backend", f->backend, "DEM backend: cpu | cuda (cuda: not built yet)")
-      ->capture_default_str();
+  cmd->add_option("--backend", f->backend,
+                  "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, else cpu)");
   cmd->add_option("--threads", f->threads, "DEM threads per rank (default: the cores per rank)");
   cmd->add_option("--camera", f->camera, "eye=x,y,z:target=x,y,z:up=x,y,z:fov=DEG");
   cmd->add_option("--view", f->view,

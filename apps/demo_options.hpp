@@ -15,7 +15,7 @@ namespace vki::apps {
 // As typed; empty means "the default for this device".
 struct DemoFlags {
   std::string particles, steps, every, size, threads;
-  std::string out = "out", device = "auto", backend = "cpu";
+  std::string out = "out", device = "auto", backend;  // backend empty: auto
   std::string camera, view, shading = "phong", scalar_range, strategy = "auto", codec = "exact";
   std::string pipeline = "auto";
   bool async = false, json = false, no_video = false;
@@ -28,13 +28,23 @@ struct DemoPlan {
   vki_config vis{};      // output = <out>/frame_{step:06}.png
   std::string out_dir, device_name;
   bool gpu_defaults = false, async = false, json = false, video = true;
+  bool cuda = false;  // --backend cuda: the DEM steps on the GPU and writes the frames' buffers
 };
 
+// Where the run happens, as found before the plan is made.
+struct DemoMachine {
+  bool gpu = false;             // every rank resolved --device to a discrete GPU
+  std::string device_name;      // the Vulkan device's
+  unsigned ranks_per_node = 1;  // splits the cores between a node's ranks when --threads is absent
+  int ranks = 1;
+  bool cuda = false;  // a CUDA build with a CUDA device: --backend cuda works and is the default
+};
+
+// The backend --backend names, or the default: cuda on a CUDA machine, otherwise cpu.
+bool wants_cuda(const DemoFlags& flags, bool cuda_machine);
+
 // Throws UsageError naming the flag for every bad value, before anything is written or run.
-// `gpu` says whether every rank resolved --device to a discrete GPU; `ranks_per_node` splits the
-// cores between the ranks of one node when --threads is not given.
-DemoPlan make_demo_plan(const DemoFlags& flags, bool gpu, const std::string& device_name,
-                        unsigned ranks_per_node);
+DemoPlan make_demo_plan(const DemoFlags& flags, const DemoMachine& machine);
 
 // The bed for `particles`: the default 20 000-particle scene scaled by (particles / 20 000)^(1/3)
 // in every direction, with jets in proportion, so a bigger run is the same bed, wider and deeper.

@@ -54,7 +54,17 @@ void DemoVisualizer::capture(const dem::Simulation& simulation, bool copy) {
 
 void DemoVisualizer::render(int64_t step) {
   context_.attach(arrays_);
-  const vki_frame_stats stats = context_.visualize(step);
+  account(context_.visualize(step));
+}
+
+void DemoVisualizer::visualize_written(int64_t step, double write_ms) {
+  totals_.snapshot_ms += write_ms;
+  const Clock::time_point start = Clock::now();
+  account(context_.visualize(step));
+  totals_.waited_ms += ms_since(start);
+}
+
+void DemoVisualizer::account(const vki_frame_stats& stats) {
   VisTotals& t = totals_;
   t.frames += stats.rendered ? 1 : 0;
   t.prepare_ms += stats.prepare_ms, t.render_ms += stats.render_ms;

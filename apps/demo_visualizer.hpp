@@ -41,6 +41,9 @@ class DemoVisualizer {
   void visualize(const dem::Simulation& simulation, int64_t step);
   // Waits for the frame in flight; rethrows its error.
   void finish();
+  // Zero copy (--backend cuda, synchronous only): the simulation has just written the buffers
+  // vki_allocate_particles gave, which took `write_ms` (counted as the snapshot); renders now.
+  void visualize_written(int64_t step, double write_ms);
 
   const VisTotals& totals() const { return totals_; }
   // The PNGs written, in order (rank 0; empty elsewhere).
@@ -52,8 +55,9 @@ class DemoVisualizer {
   };
   void capture(const dem::Simulation& simulation, bool copy);
   void render(int64_t step);  // attach the snapshot's arrays, visualize, account
-  void wait_idle();           // main thread, async
-  void render_loop();         // the render thread
+  void account(const vki_frame_stats& stats);
+  void wait_idle();    // main thread, async
+  void render_loop();  // the render thread
 
   vkinsitu::Context& context_;
   Snapshot snapshot_;

@@ -90,13 +90,17 @@ const char* combine_backend_name(CombineBackend backend) {
   return backend == CombineBackend::Cpu ? "cpu" : "vulkan";
 }
 
-SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
-                               ComputeRasterizer& rasterizer, const Particles& share,
-                               const FrameRequest& request, const SortLastOptions& options) {
+namespace {
+
+// The frame once `load` has given the rasterizer this rank's particles.
+SortLastFrame render_loaded(Transport& transport, vk::Context& context,
+                            ComputeRasterizer& rasterizer, const FrameRequest& request,
+                            const SortLastOptions& options,
+                            const std::function<void(Frame&)>& load) {
   agree_same(transport, "the frame settings", frame_settings(request, options));
   SortLastFrame out;
   Frame& frame = out.frame;
-  collectively(transport, "upload", [&] { rasterizer.upload(share, request, frame); });
+  collectively(transport, "upload", [&] { load(frame); });
 
   const bool root = transport.rank() == options.composite.root;
   const bool decode_here = !options.composite.gather || root;
@@ -133,6 +137,22 @@ SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
     out.totals.splats += c.splats;
   }
   return out;
+}
+
+}  // namespace
+
+SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
+                               ComputeRasterizer& rasterizer, const Particles& share,
+                               const FrameRequest& request, const SortLastOptions& options) {
+  return render_loaded(transport, context, rasterizer, request, options,
+                       [&](Frame& frame) { rasterizer.upload(share, request, frame); });
+}
+
+SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
+                               ComputeRasterizer& rasterizer, const SharedSpheres& share,
+                               const FrameRequest& request, const SortLastOptions& options) {
+  return render_loaded(transport, context, rasterizer, request, options,
+                       [&](Frame& frame) { rasterizer.use_shared(share, request, frame); });
 }
 
 }  // namespace vki::composite

@@ -58,5 +58,10 @@ std::string frame_settings(const FrameRequest& request, const SortLastOptions& o
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
                                const FrameRequest& request, const SortLastOptions& options);
+// The same, rendering `share` in place (zero copy: ComputeRasterizer::use_shared). Its IDs are
+// local indices; the caller orders the buffers' writes before the call and acquires them.
+SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
+                               ComputeRasterizer& rasterizer, const SharedSpheres& share,
+                               const FrameRequest& request, const SortLastOptions& options);
 
 }  // namespace vki::composite

@@ -7,6 +7,9 @@ set(_internal vkinsitu_util vkinsitu_io vkinsitu_vk vkinsitu_shaders vkinsitu_re
 if(VKINSITU_MPI)
   list(APPEND _internal vkinsitu_mpi)
 endif()
+if(VKINSITU_CUDA)
+  list(APPEND _internal vkinsitu_cuda)
+endif()
 set_target_properties(${_internal} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vkinsitu_insitu SHARED
@@ -25,6 +28,12 @@ if(VKINSITU_MPI)
   target_link_libraries(vkinsitu_insitu PRIVATE vkinsitu_mpi MPI::MPI_C)
   target_compile_definitions(vkinsitu_insitu PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
+# VKI_MEMORY_CUDA (zero copy and copy-in, cuda_particles.hpp); vkinsitu_cuda defines
+# VKINSITU_HAVE_CUDA, which session.cpp and particle_input.cpp test.
+if(VKINSITU_CUDA)
+  target_sources(vkinsitu_insitu PRIVATE cuda_particles.cpp cuda_particle_kernels.cu)
+  target_link_libraries(vkinsitu_insitu PRIVATE vkinsitu_cuda)
+endif()
 target_link_libraries(vkinsitu_insitu PRIVATE vkinsitu_sort_last nlohmann_json::nlohmann_json)
 target_include_directories(vkinsitu_insitu
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -35,6 +44,7 @@ set_target_properties(vkinsitu_insitu PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   CXX_VISIBILITY_PRESET hidden
+  CUDA_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 target_link_options(vkinsitu_insitu PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 add_library(vkinsitu::vkinsitu ALIAS vkinsitu_insitu)

@@ -9,28 +9,30 @@
 namespace vki::insitu {
 namespace {
 
-constexpr const char* kNoCudaYet =
-    "CUDA device memory needs the CUDA interop (cuda_interop/), which this build of vkinsitu "
-    "does not have yet; use VKI_MEMORY_HOST";
-
-// Enum members of the caller's struct, read as the int a C caller may have stored.
-template <class Enum>
-int raw(const Enum& field) {
-  static_assert(sizeof(Enum) == sizeof(int));
-  int value = 0;
-  std::memcpy(&value, &field, sizeof value);
-  return value;
+// VKI_MEMORY_HOST or, in a CUDA build, VKI_MEMORY_CUDA; `what` names the argument.
+void check_memory(int memory, const std::string& what) {
+#ifndef VKINSITU_HAVE_CUDA
+  if (memory == VKI_MEMORY_CUDA)
+    throw ApiError(VKI_ERROR_UNSUPPORTED,
+                   what +
+                       " VKI_MEMORY_CUDA: this build of vkinsitu has no CUDA support "
+                       "(configured with VKINSITU_CUDA=OFF); use VKI_MEMORY_HOST");
+#endif
+  if (memory != VKI_MEMORY_HOST && memory != VKI_MEMORY_CUDA)
+    throw ApiError(
+        VKI_ERROR_INVALID_ARGUMENT,
+        what + ": expected VKI_MEMORY_HOST or VKI_MEMORY_CUDA, got " + std::to_string(memory));
 }
 
 size_t element_size(int type) { return type == VKI_FLOAT32 ? sizeof(float) : sizeof(double); }
 
 void fail(const std::string& message) { throw ApiError(VKI_ERROR_INVALID_ARGUMENT, message); }
 
-bool present(const vki_array& a) { return a.data != nullptr || raw(a.type) != VKI_TYPE_NONE; }
+bool present(const vki_array& a) { return a.data != nullptr || raw_enum(a.type) != VKI_TYPE_NONE; }
 
 // `elements`: how many values one particle's entry holds (3 for xyz).
 void check_array(const char* name, const vki_array& a, uint64_t count, size_t elements) {
-  const int type = raw(a.type);
+  const int type = raw_enum(a.type);
   if (type != VKI_FLOAT32 && type != VKI_FLOAT64)
     fail(std::string("particles.") + name + ".type: expected VKI_FLOAT32 or VKI_FLOAT64, got " +
          std::to_string(type));
@@ -59,8 +61,8 @@ void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t c
 
 void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
                double Sphere::*field, std::vector<Sphere>& out) {
-  const size_t size = element_size(raw(a.type));
-  if (raw(a.type) == VKI_FLOAT32)
+  const size_t size = element_size(raw_enum(a.type));
+  if (raw_enum(a.type) == VKI_FLOAT32)
     read_component<float>(a, component * size, elements * size, count, field, out);
   else
     read_component<double>(a, component * size, elements * size, count, field, out);
@@ -69,11 +71,7 @@ void read_into(const vki_array& a, size_t component, size_t elements, uint64_t c
 }  // namespace
 
 void check_arrays(const vki_particle_arrays& p) {
-  const int memory = raw(p.memory);
-  if (memory == VKI_MEMORY_CUDA) throw ApiError(VKI_ERROR_UNSUPPORTED, kNoCudaYet);
-  if (memory != VKI_MEMORY_HOST)
-    fail("particles.memory: expected VKI_MEMORY_HOST or VKI_MEMORY_CUDA, got " +
-         std::to_string(memory));
+  check_memory(raw_enum(p.memory), "particles.memory");
   if (p.count > std::numeric_limits<uint32_t>::max())
     fail("particles.count " + std::to_string(p.count) + " exceeds 2^32 - 1 particles a rank");
   const bool soa = present(p.x) || present(p.y) || present(p.z);
@@ -102,7 +100,7 @@ void read_particles(const vki_particle_arrays& p, Particles& out) {
     out.scalar.clear();
     return;
   }
-  out.input_was_float32 = raw((present(p.xyz) ? p.xyz : p.x).type) == VKI_FLOAT32;
+  out.input_was_float32 = raw_enum((present(p.xyz) ? p.xyz : p.x).type) == VKI_FLOAT32;
   if (present(p.xyz)) {
     read_into(p.xyz, 0, 3, n, &Sphere::x, out.spheres);
     read_into(p.xyz, 1, 3, n, &Sphere::y, out.spheres);
@@ -126,12 +124,8 @@ void read_particles(const vki_particle_arrays& p, Particles& out) {
   for (uint64_t i = 0; i < n; ++i) out.scalar[i] = scalar[i].x;
 }
 
-ParticleBuffers::ParticleBuffers(uint64_t count, int type, int layout, int memory,
-                                 bool with_scalar) {
-  if (memory == VKI_MEMORY_CUDA) throw ApiError(VKI_ERROR_UNSUPPORTED, kNoCudaYet);
-  if (memory != VKI_MEMORY_HOST)
-    fail("vki_allocate_particles: memory must be VKI_MEMORY_HOST or VKI_MEMORY_CUDA, got " +
-         std::to_string(memory));
+void check_allocation(uint64_t count, int type, int layout, int memory) {
+  check_memory(memory, "vki_allocate_particles: memory");
   if (type != VKI_FLOAT32 && type != VKI_FLOAT64)
     fail("vki_allocate_particles: type must be VKI_FLOAT32 or VKI_FLOAT64, got " +
          std::to_string(type));
@@ -141,6 +135,12 @@ ParticleBuffers::ParticleBuffers(uint64_t count, int type, int layout, int memor
   if (count == 0) fail("vki_allocate_particles: count must be at least 1");
   if (count > std::numeric_limits<uint32_t>::max())
     fail("vki_allocate_particles: count " + std::to_string(count) + " exceeds 2^32 - 1");
+}
+
+ParticleBuffers::ParticleBuffers(uint64_t count, int type, int layout, int memory,
+                                 bool with_scalar) {
+  check_allocation(count, type, layout, memory);
+  VKI_REQUIRE(memory == VKI_MEMORY_HOST, Error, "ParticleBuffers hold host memory only");
   const size_t components = with_scalar ? 5 : 4, size = element_size(type);
   storage_.resize((count * components * size + sizeof(double) - 1) / sizeof(double));
   std::byte* base = reinterpret_cast<std::byte*>(storage_.data());

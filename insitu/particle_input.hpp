@@ -2,18 +2,32 @@
 // stride and type per component; float32 or float64; AoS or SoA) checked once at attach and read
 // into the renderer's double-precision Particles at every rendered step.
 //
-// Memory kinds: host arrays are read here. CUDA device arrays are the seam where cuda_interop/
-// plugs in (a device-to-device copy into the shared buffer, DESIGN.md "Share"); until it does,
-// they are VKI_ERROR_UNSUPPORTED with a message saying so.
+// Memory kinds: host arrays are read here. CUDA device arrays are checked here alike (type,
+// stride, NULL) and gathered on the GPU by insitu/cuda_particles.hpp; a build without CUDA
+// refuses them (VKI_ERROR_UNSUPPORTED).
 #pragma once
 
 #include <cstddef>
+#include <cstring>
 #include <vector>
 
 #include "io/particles.hpp"
 #include "vkinsitu/vkinsitu.h"
 
 namespace vki::insitu {
+
+// An enum member of the caller's struct, read as the int a C caller may have stored.
+template <class Enum>
+int raw_enum(const Enum& field) {
+  static_assert(sizeof(Enum) == sizeof(int));
+  int value = 0;
+  std::memcpy(&value, &field, sizeof value);
+  return value;
+}
+
+// Throws ApiError unless vki_allocate_particles' arguments name a valid request (count 1 ..
+// 2^32 - 1, known enums; VKI_MEMORY_CUDA: UNSUPPORTED in a build without CUDA).
+void check_allocation(uint64_t count, int type, int layout, int memory);
 
 // Throws ApiError (VKI_ERROR_INVALID_ARGUMENT naming the field, or VKI_ERROR_UNSUPPORTED) unless
 // `arrays` describes readable particles.
@@ -26,7 +40,7 @@ void read_particles(const vki_particle_arrays& arrays, Particles& out);
 // and the arrays description visualize reads them through.
 class ParticleBuffers {
  public:
-  // Throws ApiError: INVALID_ARGUMENT for count 0 or a bad enum, UNSUPPORTED for CUDA memory.
+  // Host memory; the arguments as check_allocation() accepts them.
   ParticleBuffers(uint64_t count, int type, int layout, int memory, bool with_scalar);
   const vki_particle_buffers& pointers() const { return pointers_; }
   const vki_particle_arrays& arrays() const { return arrays_; }

@@ -9,15 +9,23 @@
 
 namespace vki::insitu {
 
-SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine) {
-  const Bounds b = particle_bounds(mine);
-  auto [lo, hi] = mine.has_scalar() ? scalar_range(RenderStyle{}, mine)
-                                    : std::pair{double(INFINITY), double(-INFINITY)};
+LocalSummary summarize_local(const Particles& mine) {
+  LocalSummary s;
+  s.count = mine.size();
+  s.has_scalar = mine.has_scalar();
+  s.bounds = particle_bounds(mine);
+  if (s.has_scalar) s.scalar = scalar_range(RenderStyle{}, mine);
+  return s;
+}
+
+SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mine) {
+  const Bounds& b = mine.bounds;
+  const auto [lo, hi] = mine.scalar;
   // 'vote': '-' abstains (no particles), '1' has a scalar, '0' has none. %a is exact.
   char text[400];
   std::snprintf(text, sizeof text, "%llu %c %d %a %a %a %a %a %a %a %a",
-                (unsigned long long)mine.size(),
-                mine.size() == 0 ? '-' : (mine.has_scalar() ? '1' : '0'), b.empty ? 1 : 0, b.lo.x,
+                (unsigned long long)mine.count,
+                mine.count == 0 ? '-' : (mine.has_scalar ? '1' : '0'), b.empty ? 1 : 0, b.lo.x,
                 b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z, lo, hi);
   SceneSummary s;
   s.scalar = {INFINITY, -INFINITY};

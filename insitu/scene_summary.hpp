@@ -4,6 +4,7 @@
 // start in the global numbering (ID colours must not depend on the split).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 
@@ -21,7 +22,20 @@ struct SceneSummary {
   uint64_t total = 0;
 };
 
-// Collective: every rank passes its own particles.
-SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine);
+// What one rank contributes: computed from host particles here, or on the GPU for particles in
+// CUDA memory (insitu/cuda_particles.hpp), and agreed on the same way.
+struct LocalSummary {
+  uint64_t count = 0;
+  bool has_scalar = false;
+  Bounds bounds;                                          // of the valid spheres
+  std::pair<double, double> scalar{INFINITY, -INFINITY};  // finite min..max; lo > hi when none
+};
+LocalSummary summarize_local(const Particles& mine);
+
+// Collective: every rank passes its own summary.
+SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mine);
+inline SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine) {
+  return agree_scene(transport, summarize_local(mine));
+}
 
 }  // namespace vki::insitu

@@ -8,6 +8,9 @@
 #include "insitu/config_file.hpp"
 #include "insitu/scene_summary.hpp"
 #include "io/png_writer.hpp"
+#ifdef VKINSITU_HAVE_CUDA
+#include "insitu/cuda_particles.hpp"
+#endif
 
 namespace vki::insitu {
 namespace {
@@ -70,21 +73,62 @@ void Session::attach(const vki_particle_arrays* arrays) {
   try {
     if (!arrays) throw ApiError(VKI_ERROR_INVALID_ARGUMENT, "arrays is NULL");
     check_arrays(*arrays);
+    attach_cuda(*arrays);
     arrays_ = *arrays;
     attach_error_.clear();
   } catch (const std::exception& e) {
+    cuda_.reset();
     attach_error_ = e.what();
     throw;
   }
+}
+
+// Copy-in: CUDA arrays are gathered into shared buffers, kept while they are big enough. A rank
+// with no particles needs none (its arrays are never read).
+void Session::attach_cuda(const vki_particle_arrays& arrays) {
+  if (raw_enum(arrays.memory) != VKI_MEMORY_CUDA || arrays.count == 0) {
+    cuda_.reset();
+    return;
+  }
+#ifdef VKINSITU_HAVE_CUDA
+  const bool scalar = arrays.scalar.data != nullptr;
+  if (!cuda_ || cuda_->capacity() < arrays.count || cuda_->has_scalar() != scalar) {
+    cuda_.reset();  // before the new one: device memory may not hold both
+    cuda_ = std::make_shared<CudaParticles>(*context_, arrays.count, scalar);
+  }
+  check_cuda_arrays(arrays);  // after: without a CUDA device, that is the error to report
+  cuda_copy_in_ = true;
+#endif
 }
 
 vki_particle_buffers Session::allocate(uint64_t count, int type, int layout, int memory,
                                        bool with_scalar) {
   buffers_.reset();
   arrays_.reset();
+  cuda_.reset();
   try {
+    check_allocation(count, type, layout, memory);
+    if (memory == VKI_MEMORY_CUDA) {
+#ifdef VKINSITU_HAVE_CUDA
+      if (type != VKI_FLOAT32 || layout != VKI_LAYOUT_AOS)
+        throw ApiError(VKI_ERROR_UNSUPPORTED,
+                       "vki_allocate_particles: VKI_MEMORY_CUDA buffers are VKI_FLOAT32 "
+                       "VKI_LAYOUT_AOS (x, y, z, radius as one float4 per particle, the layout "
+                       "the renderer reads in place); for other types or layouts keep your own "
+                       "device arrays and pass them to vki_attach_particles (copy-in)");
+      cuda_ = std::make_shared<CudaParticles>(*context_, count, with_scalar);
+      cuda_copy_in_ = false;
+      arrays_ = vki_particle_arrays{};
+      arrays_->count = count;
+      arrays_->memory = VKI_MEMORY_CUDA;
+      attach_error_.clear();
+      return cuda_->pointers();
+#endif
+    }
     buffers_ = std::make_unique<ParticleBuffers>(count, type, layout, memory, with_scalar);
   } catch (const std::exception& e) {
+    cuda_.reset();
+    arrays_.reset();
     attach_error_ = e.what();
     throw;
   }
@@ -116,16 +160,34 @@ void Session::visualize(int64_t step, const ApiError* call_error, vki_frame_stat
 
 void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   composite::Transport& t = *transport_;
+#ifdef VKINSITU_HAVE_CUDA
+  // The simulation's CUDA work is not vkinsitu's time: wait for it before the clock starts.
+  if (cuda_)
+    agreed_step(t, "vki_visualize: waiting for the CUDA device", VKI_ERROR_INVALID_ARGUMENT,
+                VKI_ERROR_DEVICE, [&] { cuda_->wait_for_writes(); });
+#endif
   const Clock::time_point prepare_start = Clock::now();
+  LocalSummary local;
+  bool shared = false;  // render the CUDA buffers in place
   agreed_step(t, "vki_visualize: reading the particles", VKI_ERROR_INVALID_ARGUMENT,
               VKI_ERROR_INTERNAL, [&] {
-                read_particles(*arrays_, particles_);
+#ifdef VKINSITU_HAVE_CUDA
+                if (cuda_) {
+                  local = cuda_->prepare(cuda_copy_in_ ? arrays_ : std::nullopt, arrays_->count);
+                  shared = !ids_need_host_copy();
+                  if (!shared) particles_ = cuda_->read(arrays_->count);
+                }
+#endif
+                if (!cuda_) {
+                  read_particles(*arrays_, particles_);
+                  local = summarize_local(particles_);
+                }
                 VKI_REQUIRE(settings_.color_auto || settings_.style.color_by != ColorBy::Scalar ||
-                                particles_.size() == 0 || particles_.has_scalar(),
+                                local.count == 0 || local.has_scalar,
                             UsageError,
                             "'color_by' is scalar but the attached particles have no scalar");
               });
-  const SceneSummary scene = summarize_scene(t, particles_);
+  const SceneSummary scene = agree_scene(t, local);
   FrameRequest request;
   agreed_step(
       t, "vki_visualize: setting up the frame", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL,
@@ -146,7 +208,7 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
                              : settings_.camera;
         camera_basis(request.camera, request.width, request.height);
       });
-  if (t.size() > 1) {
+  if (t.size() > 1 && !shared) {
     particles_.global_index.resize(particles_.size());
     std::iota(particles_.global_index.begin(), particles_.global_index.end(),
               static_cast<uint32_t>(scene.first_index));
@@ -155,8 +217,17 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
 
   composite::SortLastFrame out;
   try {
-    out = composite::render_sort_last(t, *context_, *rasterizer_, particles_, request,
-                                      settings_.sort_last);
+#ifdef VKINSITU_HAVE_CUDA
+    if (shared)
+      cuda_->render(arrays_->count, request.style.scalar_range.value_or(std::pair{0.0, 1.0}),
+                    [&](const SharedSpheres& spheres) {
+                      out = composite::render_sort_last(t, *context_, *rasterizer_, spheres,
+                                                        request, settings_.sort_last);
+                    });
+    else
+#endif
+      out = composite::render_sort_last(t, *context_, *rasterizer_, particles_, request,
+                                        settings_.sort_last);
   } catch (const std::exception& e) {
     // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
     throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),
@@ -182,6 +253,12 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   });
   stats.write_ms = writes ? ms_since(write_start) : 0;
   copy_text(stats.output, path);
+}
+
+// The shared path numbers particles by local index; ID colours under MPI need global ones, so
+// those frames read the particles back and render them as host particles with global indices.
+bool Session::ids_need_host_copy() const {
+  return transport_->size() > 1 && !settings_.color_auto && settings_.style.color_by == ColorBy::Id;
 }
 
 void Session::agree_finalize(const ApiError* call_error) {

@@ -16,6 +16,8 @@
 
 namespace vki::insitu {
 
+class CudaParticles;  // insitu/cuda_particles.hpp, CUDA builds only
+
 class Session {
  public:
   // Collective: checks the configuration on every rank, agrees that every rank has the same,
@@ -39,6 +41,8 @@ class Session {
 
  private:
   void render_frame(int64_t step, vki_frame_stats& stats);
+  void attach_cuda(const vki_particle_arrays& arrays);
+  bool ids_need_host_copy() const;
 
   std::shared_ptr<composite::Transport> transport_;
   Settings settings_;
@@ -46,8 +50,12 @@ class Session {
   std::unique_ptr<ComputeRasterizer> rasterizer_;
   std::unique_ptr<ParticleBuffers> buffers_;
   std::optional<vki_particle_arrays> arrays_;  // what visualize reads
-  std::string attach_error_;                   // why nothing is attached, after a failed attach
-  Particles particles_;                        // reused between frames
+  // Particles in CUDA memory: allocated there (zero copy) or gathered from arrays_ (copy-in).
+  // shared_ptr: the type is complete only in CUDA builds.
+  std::shared_ptr<CudaParticles> cuda_;
+  bool cuda_copy_in_ = false;
+  std::string attach_error_;  // why nothing is attached, after a failed attach
+  Particles particles_;       // reused between frames
 };
 
 }  // namespace vki::insitu

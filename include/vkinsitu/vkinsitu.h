@@ -146,14 +146,22 @@ typedef struct vki_particle_arrays {
 } vki_particle_arrays;
 
 /* Uses the arrays at every later vki_visualize (read then; keep them valid until the next
- * attach, allocate or finalize). Replaces any earlier attach or allocation. Local to the rank. */
+ * attach, allocate or finalize). Replaces any earlier attach or allocation. Local to the rank.
+ * VKI_MEMORY_CUDA (copy-in, CUDA builds): device arrays of any type, layout and stride, gathered
+ * into vkinsitu's float32 buffers by one kernel at each rendered step, after vki_visualize has
+ * waited for the CUDA device; arrays not in CUDA device memory are VKI_ERROR_INVALID_ARGUMENT. */
 VKI_API vki_status vki_attach_particles(vki_context* context, const vki_particle_arrays* arrays);
 
 /* Buffers vkinsitu owns and the simulation writes: x, y, z, radius and (with_scalar) scalar,
  * each element i at pointer + i * stride. AoS interleaves x,y,z,radius[,scalar] per particle;
- * SoA gives separate arrays. Host pointers for VKI_MEMORY_HOST; VKI_MEMORY_CUDA (device
- * pointers into Vulkan memory imported into CUDA) is VKI_ERROR_UNSUPPORTED until the CUDA
- * interop lands. The buffers live until the next attach, allocate or finalize. */
+ * SoA gives separate arrays. Host pointers for VKI_MEMORY_HOST. VKI_MEMORY_CUDA (CUDA builds,
+ * the Vulkan device being the current CUDA device) gives device pointers into Vulkan memory
+ * imported into CUDA, rendered in place (zero copy): VKI_FLOAT32 + VKI_LAYOUT_AOS only
+ * (else VKI_ERROR_UNSUPPORTED), x/y/z/radius one float4 per particle (stride 16; (float4*)x
+ * is the array), scalar a separate packed float array (stride 4, not `stride`). vki_visualize
+ * waits for the CUDA device (cudaDeviceSynchronize) before reading; do not write the buffers
+ * while it runs. Positions are absolute (origin 0). The buffers live until the next attach,
+ * allocate or finalize; do not free them. See docs/api.md. */
 typedef struct vki_particle_buffers {
   void *x, *y, *z, *radius, *scalar;
   size_t stride;
@@ -167,7 +175,9 @@ typedef struct vki_frame_stats {
   int rendered; /* nonzero when this step produced a frame (step % every == 0) */
   int ranks;
   /* milliseconds: this rank's render (GPU timestamps where available), composite, gather of
-   * particles into the upload (conversion), write (root only), and the whole call */
+   * particles into the upload (conversion; for VKI_MEMORY_CUDA the copy-in kernel and the GPU
+   * bounds reduction, not the wait for the simulation's GPU work), write (root only), and the
+   * whole call */
   double prepare_ms, render_ms, composite_ms, write_ms, total_ms;
   uint64_t bytes_sent, bytes_received; /* this rank, compositing */
   /* summed over every rank: input, skipped (non-finite or bad radius), in view */

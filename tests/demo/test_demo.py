@@ -154,7 +154,6 @@ class Flags(DemoTest):
         (["--threads", "0"], "--threads"),
         (["--device", "bogus"], "bogus"),
         (["--device", "99"], "99"),
-        (["--backend", "cuda"], "--backend cuda: not available"),
         (["--backend", "gpu"], "--backend"),
         (["--view", "diagonal"], "--view"),
         (["--view", "iso", "--camera", "eye=1,1,1"], "--camera and --view"),

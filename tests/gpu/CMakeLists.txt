@@ -26,6 +26,14 @@ if(VKINSITU_CUDA)
   vkinsitu_gpu_test(test_cuda_combine test_cuda_combine.cpp)
   vkinsitu_gpu_test(test_cuda_pipelines test_cuda_pipelines.cpp)
   vkinsitu_gpu_test(test_device_messages test_device_messages.cpp)
+  # The in situ API with VKI_MEMORY_CUDA (zero copy, copy-in), through the public C API.
+  vkinsitu_gpu_test(test_insitu_cuda test_insitu_cuda.cpp simulation_kernels.cu)
+  target_link_libraries(test_insitu_cuda PRIVATE vkinsitu_insitu)
+  # `vkinsitu demo --backend cuda` writes non-blank frames; exit 77 (skipped) without a device.
+  add_test(NAME demo_cuda_smoke
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_cuda.py $<TARGET_FILE:vkinsitu>)
+  set_tests_properties(demo_cuda_smoke PROPERTIES LABELS gpu TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT VKINSITU_VALIDATION=1)
 
   # The pipelines under mpirun on the GPU: P = 1..8 ranks sharing it, every pipeline and GPU
   # transport byte-identical to one rank. Exit 77 (skipped) without a CUDA device.

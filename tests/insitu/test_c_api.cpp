@@ -158,7 +158,11 @@ TEST_F(Session, CallsOutOfOrderAndBadArguments) {
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_attach_particles(ctx_, &bad));
   bad = a;
   bad.memory = VKI_MEMORY_CUDA;
-  EXPECT_STATUS(VKI_ERROR_UNSUPPORTED, vki_attach_particles(ctx_, &bad));
+  {  // No CUDA (build or device), or a CUDA device: these host arrays are not device memory.
+    const vki_status status = vki_attach_particles(ctx_, &bad);
+    EXPECT_TRUE(status == VKI_ERROR_UNSUPPORTED || status == VKI_ERROR_INVALID_ARGUMENT)
+        << vki_status_name(status) << ": " << vki_last_error();
+  }
   // The failed attach is remembered: visualize says why nothing is attached.
   EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_visualize(ctx_, 0, &stats));
   EXPECT_NE(std::string(vki_last_error()).find("CUDA"), std::string::npos) << vki_last_error();

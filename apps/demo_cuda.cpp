@@ -1,0 +1,53 @@
+#include "apps/demo_cuda.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "cuda_interop/vulkan_device.hpp"
+#include "dem/cuda/cuda_simulation.hpp"
+
+namespace vki::apps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+bool cuda_machine() { return cuda::cuda_device_count() > 0; }
+
+std::string cuda_vulkan_device(const std::string& requested) {
+  return requested == "auto" ? cuda::vulkan_device_request(0) : requested;
+}
+
+void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
+                  DemoVisualizer& visualizer, DemoProgress& progress, double& simulation_ms) {
+  dem::CudaSimulation simulation(plan.dem, domain);
+  const vki_particle_buffers buffers = context.allocate(
+      simulation.local_count(), VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, /*with_scalar=*/true);
+  // Positions are absolute (the API's origin is 0): the bed sits near the origin, well inside
+  // float32's precision.
+  const auto frame = [&](uint64_t step) {
+    const Clock::time_point start = Clock::now();
+    simulation.write_render_particles(static_cast<float*>(buffers.x),
+                                      static_cast<float*>(buffers.scalar), {0.0, 0.0, 0.0},
+                                      simulation.stream());
+    simulation.synchronize();
+    visualizer.visualize_written(static_cast<int64_t>(step), ms_since(start));
+  };
+  frame(0);
+  for (uint64_t step = 0; step < plan.steps;) {
+    const uint64_t next = std::min(plan.steps, (step / plan.every + 1) * plan.every);
+    const Clock::time_point start = Clock::now();
+    simulation.advance(next - step);
+    simulation.synchronize();  // the DEM's time, not the next frame's
+    simulation_ms += ms_since(start);
+    step = next;
+    if (step % plan.every == 0) frame(step);
+    progress.update(step, step / plan.every + 1);
+  }
+}
+
+}  // namespace vki::apps

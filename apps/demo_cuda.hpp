@@ -1,0 +1,29 @@
+// `vkinsitu demo --backend cuda` (CUDA builds only): the fluidized bed stepped by
+// dem::CudaSimulation on the GPU, visualized with zero copy. The in situ API allocates the
+// particle buffers in CUDA memory (vki_allocate_particles, VKI_MEMORY_CUDA); at every visualized
+// step the DEM writes positions, radii and speeds straight into them, device to device, and
+// vki_visualize renders them in place. Nothing crosses to the host but the image.
+#pragma once
+
+#include <string>
+
+#include "apps/demo_options.hpp"
+#include "apps/demo_progress.hpp"
+#include "apps/demo_visualizer.hpp"
+#include "dem/domain.hpp"
+#include "vkinsitu/vkinsitu.hpp"
+
+namespace vki::apps {
+
+// Whether this process sees a CUDA device.
+bool cuda_machine();
+// The --device request the Vulkan side must use: `requested`, or for "auto" the Vulkan device
+// that is the current CUDA device (by UUID), which the zero-copy buffers require.
+std::string cuda_vulkan_device(const std::string& requested);
+
+// Runs plan.steps steps, visualizing step 0 and every plan.every-th; adds the DEM's GPU time
+// (steps enqueued until the stream drained) to `simulation_ms`.
+void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
+                  DemoVisualizer& visualizer, DemoProgress& progress, double& simulation_ms);
+
+}  // namespace vki::apps
