@@ -125,7 +125,8 @@ vki_status vki_allocate_particles(vki_context* context, uint64_t count, vki_type
     Session& session = local_target(context, "vki_allocate_particles");
     if (!buffers)
       throw ApiError(VKI_ERROR_INVALID_ARGUMENT, "vki_allocate_particles: buffers is NULL");
-    *buffers = session.allocate(count, int(type), int(layout), int(memory), with_scalar != 0);
+    *buffers = session.allocate(count, raw_enum(type), raw_enum(layout), raw_enum(memory),
+                                with_scalar != 0);
   });
 }
 

@@ -4,6 +4,11 @@ vkinsitu_vulkan_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE vkinsitu_insitu)
 
 set(_env VKINSITU_VALIDATION=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
+if(VKINSITU_SANITIZE)
+  # The examples initialize MPI, whose own allocations LeakSanitizer reports; memory errors are
+  # still caught.
+  list(APPEND _env ASAN_OPTIONS=detect_leaks=0)
+endif()
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/example_output)
 add_test(NAME insitu_c_example COMMAND ${CMAKE_COMMAND} -E env ${_env}
          sh -c "mkdir -p ${_out}/c && $<TARGET_FILE:c_example> ${_out}/c")
