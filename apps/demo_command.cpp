@@ -19,6 +19,7 @@
 #ifdef VKINSITU_HAVE_CUDA
 #include "apps/demo_cuda.hpp"
 #endif
+#include "util/clock.hpp"
 #include "util/error.hpp"
 #include "vk/context.hpp"
 #include "vk/device_select.hpp"
@@ -28,11 +29,6 @@
 
 namespace vki::apps {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::unique_ptr<DemoRanks> open_ranks(bool async) {
 #ifdef VKINSITU_HAVE_MPI

@@ -5,16 +5,10 @@
 
 #include "cuda_interop/vulkan_device.hpp"
 #include "dem/cuda/cuda_simulation.hpp"
+#include "util/clock.hpp"
 
 namespace vki::apps {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 bool cuda_machine() { return cuda::cuda_device_count() > 0; }
 

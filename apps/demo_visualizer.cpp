@@ -3,13 +3,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "util/clock.hpp"
+
 namespace vki::apps {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 vki_array doubles(const double* data) { return {data, VKI_FLOAT64, 0}; }
 

@@ -9,6 +9,7 @@
 
 #include "io/particles.hpp"
 #include "render/frame.hpp"
+#include "util/clock.hpp"
 #include "vk/device_info.hpp"
 
 namespace vki::apps {
@@ -35,11 +36,6 @@ struct PipelineChoice {
   std::string combine;    // vulkan | cpu | cuda
 };
 PipelineChoice choose_pipeline(const RenderFlags& f);
-
-using Clock = std::chrono::steady_clock;
-inline double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // load_particles, with running out of host memory reported as bad input naming the spec.
 Particles load_input(const std::string& spec, const std::string& scalar_column);

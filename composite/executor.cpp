@@ -9,16 +9,11 @@
 #include <string>
 
 #include "render/key.hpp"
+#include "util/clock.hpp"
 #include "util/error.hpp"
 
 namespace vki::composite {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // The agreed compact depth range: the union of every rank's range.
 DepthRange agree_depth_range(Transport& transport, KeyImage& image) {

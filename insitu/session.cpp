@@ -8,17 +8,13 @@
 #include "insitu/config_file.hpp"
 #include "insitu/scene_summary.hpp"
 #include "io/png_writer.hpp"
+#include "util/clock.hpp"
 #ifdef VKINSITU_HAVE_CUDA
 #include "insitu/cuda_particles.hpp"
 #endif
 
 namespace vki::insitu {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // agree_same, with a disagreement reported as the caller's bad argument on every rank.
 void agree_same(composite::Transport& t, const std::string& call, const std::string& what,

@@ -8,17 +8,13 @@
 #include "render/key.hpp"
 #include "shaders/common/raster_params.glsl"
 #include "shaders/spirv.hpp"
+#include "util/clock.hpp"
 #include "util/error.hpp"
 #include "util/parallel.hpp"
 #include "vk/timestamps.hpp"
 
 namespace vki {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 struct DecodePush {
   uint64_t keys, rgba, depth;
