@@ -22,6 +22,14 @@ if(VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
            sh -c "mkdir -p ${_out}/mpi && ${MPIEXEC_EXECUTABLE} -np 3 --oversubscribe \
 $<TARGET_FILE:c_example> ${_out}/mpi")
   set_tests_properties(insitu_mpi_c_example PROPERTIES LABELS "vulkan;mpi" TIMEOUT 180)
+
+  # One bad rank in a collective call: every rank returns, the others with VKI_ERROR_COLLECTIVE.
+  add_executable(mpi_collective_errors mpi_collective_errors.c)
+  target_link_libraries(mpi_collective_errors PRIVATE vkinsitu_insitu MPI::MPI_C)
+  add_test(NAME insitu_mpi_collective_errors COMMAND ${CMAKE_COMMAND} -E env ${_env}
+           sh -c "mkdir -p ${_out}/collective && ${MPIEXEC_EXECUTABLE} -np 3 --oversubscribe \
+$<TARGET_FILE:mpi_collective_errors> ${_out}/collective")
+  set_tests_properties(insitu_mpi_collective_errors PROPERTIES LABELS "vulkan;mpi" TIMEOUT 120)
 endif()
 
 # Install into a prefix inside the build tree, then build examples/ against it with CMake
