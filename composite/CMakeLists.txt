@@ -13,6 +13,8 @@ add_library(vkinsitu_composite STATIC
   key_image.cpp
   executor.cpp
   partition.cpp
+  placed_transport.cpp
+  topology.cpp
 )
 target_link_libraries(vkinsitu_composite PUBLIC vkinsitu_util)
 # partition.cpp uses the particle bounds of render/camera.

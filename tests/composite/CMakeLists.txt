@@ -12,5 +12,9 @@ add_executable(test_executor test_executor.cpp)
 target_link_libraries(test_executor PRIVATE vkinsitu_composite GTest::gtest_main)
 gtest_discover_tests(test_executor)
 
+add_executable(test_topology test_topology.cpp)
+target_link_libraries(test_topology PRIVATE vkinsitu_composite GTest::gtest_main)
+gtest_discover_tests(test_topology)
+
 vkinsitu_vulkan_test(test_sort_last test_sort_last.cpp)
 target_link_libraries(test_sort_last PRIVATE vkinsitu_sort_last)
