@@ -95,13 +95,14 @@ std::string tile_path(const std::string& path, Region rows) {
 }
 
 #ifdef VKINSITU_HAVE_CUDA
-// The CUDA combine shares the rendered keys with CUDA device 0: Vulkan must render there.
-void require_vulkan_on_cuda_device(const vk::Context& context, const std::string& pipeline) {
-  const std::string cuda = cuda::vulkan_device_request(0);
+// The CUDA combine shares the rendered keys with this rank's CUDA device: Vulkan must render there.
+void require_vulkan_on_cuda_device(const vk::Context& context, const std::string& pipeline,
+                                   int device) {
+  const std::string cuda = cuda::vulkan_device_request(device);
   const std::string vulkan = "uuid:" + vk::uuid_string(context.info().uuid);
   VKI_REQUIRE(vulkan == cuda, UsageError,
               "--pipeline " << pipeline << ": Vulkan renders on " << context.info().name << " ("
-                            << vulkan << "), which is not CUDA device 0 (" << cuda
+                            << vulkan << "), which is not CUDA device " << device << " (" << cuda
                             << "): choose it with --device " << cuda);
 }
 #endif
@@ -190,8 +191,20 @@ int run(Transport& t, const RenderFlags& f) {
   }
 
   std::unique_ptr<ComputeRasterizer> rasterizer;
+  std::string device_request = f.device;
+  [[maybe_unused]] int cuda_device = 0;
+#ifdef VKINSITU_HAVE_CUDA
+  if (pipeline.combine == "cuda") {
+    // One rank per GPU by local rank; Vulkan then renders on the GPU of the same UUID.
+    collectively(t, "binding ranks to CUDA devices", [&] {
+      cuda_device = cuda::bind_local_rank_device();
+      if (device_request == "auto" || device_request == "gpu")
+        device_request = cuda::vulkan_device_request(cuda_device);
+    });
+  }
+#endif
   collectively(t, "opening the Vulkan device", [&] {
-    context = std::make_unique<vk::Context>(vk::ContextOptions{f.device});
+    context = std::make_unique<vk::Context>(vk::ContextOptions{device_request});
     rasterizer = std::make_unique<ComputeRasterizer>(
         *context, RasterOptions{.renderer = parse_renderer(f.renderer)});
   });
@@ -199,7 +212,7 @@ int run(Transport& t, const RenderFlags& f) {
 #ifdef VKINSITU_HAVE_CUDA
   if (pipeline.combine == "cuda") {
     collectively(t, "matching the Vulkan device to CUDA",
-                 [&] { require_vulkan_on_cuda_device(*context, f.pipeline); });
+                 [&] { require_vulkan_on_cuda_device(*context, f.pipeline, cuda_device); });
     options.compositor = cuda::cuda_compositor(*context);
   }
   if (pipeline.transport != "host-mpi")

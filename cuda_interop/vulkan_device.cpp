@@ -1,5 +1,9 @@
 #include "cuda_interop/vulkan_device.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+
+#include "cuda_interop/cuda_check.hpp"
 #include "cuda_interop/cuda_devices.hpp"
 #include "util/error.hpp"
 #include "vk/device_info.hpp"
@@ -17,5 +21,20 @@ std::string vulkan_device_request(int cuda_device) {
 }
 
 int cuda_device_count() { return static_cast<int>(cuda_devices().devices.size()); }
+
+int bind_local_rank_device() {
+  int local = 0;
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_RANK", "MPI_LOCALRANKID", "SLURM_LOCALID"}) {
+    if (const char* value = std::getenv(name)) {
+      local = std::atoi(value);
+      break;
+    }
+  }
+  const int count = cuda_device_count();
+  VKI_REQUIRE(count > 0, Error, "no CUDA device to bind local rank " << local << " to");
+  const int device = std::max(local, 0) % count;
+  VKI_CUDA_CHECK(cudaSetDevice(device));
+  return device;
+}
 
 }  // namespace vki::cuda

@@ -15,4 +15,10 @@ std::string vulkan_device_request(int cuda_device = 0);
 // The number of CUDA devices, 0 when the runtime finds none (no driver, no GPU).
 int cuda_device_count();
 
+// Binds this process to a CUDA device by its local rank on the node (the launcher's
+// OMPI_COMM_WORLD_LOCAL_RANK, MPI_LOCALRANKID or SLURM_LOCALID; 0 without one) modulo the device
+// count, and makes it current: one rank per GPU when a node has as many GPUs as ranks, ranks
+// sharing GPUs round-robin otherwise. Returns the device. Throws Error when CUDA has no device.
+int bind_local_rank_device();
+
 }  // namespace vki::cuda
