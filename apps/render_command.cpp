@@ -135,6 +135,10 @@ Run add_render_command(CLI::App& app) {
                   "gcc: CPU combine over host-mpi (overrides --combine)");
   cmd->add_option("--transport", f->transport,
                   "GGG's transport: cuda-ipc (default) | nccl | cuda-aware-mpi");
+  cmd->add_option("--placement", f->placement,
+                  "Which rank plays which schedule rank: identity | auto (GPU pipelines: by "
+                  "measured link bandwidth) | R0,R1,... (rank of schedule rank 0, 1, ...)")
+      ->capture_default_str();
   cmd->add_flag("--json", f->json, "Print timings and counts as one JSON object");
   return [f]() { return run_render(*f); };
 }

@@ -23,7 +23,8 @@ struct RenderFlags {
   // Sort-last, under an MPI launcher:
   std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";
   std::string combine = "vulkan";
-  std::string pipeline, transport;  // empty: host-mpi with --combine
+  std::string pipeline, transport;     // empty: host-mpi with --combine
+  std::string placement = "identity";  // identity | auto | R0,R1,... (topology.hpp)
   bool json = false;
 };
 

@@ -8,16 +8,21 @@
 #include <filesystem>
 #include <glm/common.hpp>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 
 #include "apps/render_flags.hpp"
 #include "composite/mpi_transport.hpp"
 #include "composite/partition.hpp"
+#include "composite/placed_transport.hpp"
 #include "composite/sort_last.hpp"
+#include "composite/topology.hpp"
 #include "util/error.hpp"
+#include "util/parse.hpp"
 #ifdef VKINSITU_HAVE_CUDA
 #include "cuda_interop/cuda_compositor.hpp"
 #include "cuda_interop/gpu_transports.hpp"
+#include "cuda_interop/link_bandwidth.hpp"
 #include "cuda_interop/vulkan_device.hpp"
 #endif
 
@@ -94,6 +99,27 @@ std::string tile_path(const std::string& path, Region rows) {
       .string();
 }
 
+// `--placement`: the rank that plays each schedule rank. identity and auto (filled in from the
+// measured links later) start as 0, 1, ...; a list must be a permutation of the ranks.
+std::vector<int> parse_placement(const std::string& text, int ranks) {
+  std::vector<int> placement(static_cast<size_t>(ranks));
+  std::iota(placement.begin(), placement.end(), 0);
+  if (text == "identity" || text == "auto") return placement;
+  const std::vector<std::string_view> parts = split(text, ',');
+  VKI_REQUIRE(parts.size() == placement.size(), UsageError,
+              "--placement " << text << ": " << parts.size() << " ranks listed for " << ranks
+                             << " (or identity, auto)");
+  std::vector<bool> seen(placement.size(), false);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const uint64_t r = parse_u64(parts[i], "--placement");
+    VKI_REQUIRE(r < placement.size() && !seen[r], UsageError,
+                "--placement " << text << ": not a permutation of the ranks 0.." << ranks - 1);
+    seen[r] = true;
+    placement[i] = static_cast<int>(r);
+  }
+  return placement;
+}
+
 #ifdef VKINSITU_HAVE_CUDA
 // The CUDA combine shares the rendered keys with this rank's CUDA device: Vulkan must render there.
 void require_vulkan_on_cuda_device(const vk::Context& context, const std::string& pipeline,
@@ -159,6 +185,9 @@ int run(Transport& t, const RenderFlags& f) {
     if (pipeline.combine != "cuda") options.backend = parse_combine_backend(pipeline.combine);
     partition = f.particles.find("{rank}") != std::string::npos ? Partition::None
                                                                 : parse_partition(f.partition);
+    parse_placement(f.placement, ranks);
+    VKI_REQUIRE(f.placement != "auto" || pipeline.combine == "cuda", UsageError,
+                "--placement auto measures the links between GPUs: it needs --pipeline ggg or gcg");
     // A bad strategy/radix for this rank count is a flag error too: find it now.
     make_schedule(options.composite.strategy, ranks, rank, 1, options.composite.strategy_options);
   });
@@ -218,7 +247,18 @@ int run(Transport& t, const RenderFlags& f) {
   if (pipeline.transport != "host-mpi")
     gpu_transport = cuda::open_gpu_transport(pipeline.transport, t);
 #endif
-  Transport& composite_transport = gpu_transport ? *gpu_transport : t;
+  Transport& messaging = gpu_transport ? *gpu_transport : t;
+  std::vector<int> placement = parse_placement(f.placement, ranks);
+#ifdef VKINSITU_HAVE_CUDA
+  if (f.placement == "auto") {
+    const LinkBandwidth links = cuda::measure_link_bandwidth(t, cuda_device);
+    placement = best_placement(
+        {options.composite.strategy, options.composite.strategy_options, ranks, request.width,
+         request.height, options.composite.codec == Codec::Compact ? 4u : 8u},
+        links);
+  }
+#endif
+  PlacedTransport composite_transport(messaging, placement);
   SortLastFrame out =
       render_sort_last(composite_transport, *context, *rasterizer, share, request, options);
   collectively(t, "the Vulkan validation layer", [&] {
@@ -227,7 +267,8 @@ int run(Transport& t, const RenderFlags& f) {
   });
 
   double encode_ms = 0;
-  const bool writes = options.composite.gather ? rank == 0 : !out.final_region.empty();
+  const bool root = composite_transport.rank() == 0;  // schedule rank 0, wherever it is placed
+  const bool writes = options.composite.gather ? root : !out.final_region.empty();
   std::string out_path = options.composite.gather ? f.out : tile_path(f.out, out.final_region);
   collectively(t, "writing the outputs", [&] {
     if (!writes) return;
@@ -237,7 +278,7 @@ int run(Transport& t, const RenderFlags& f) {
                                     tile_path(f.id_out, out.final_region), out.frame,
                                     out.final_region.row_begin, out.final_region.rows());
   });
-  if (rank != 0) return 0;
+  if (!root) return 0;
   Frame summary = out.frame;
   summary.counts = out.totals;
   double total_ms = ms_since(start);

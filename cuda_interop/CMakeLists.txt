@@ -5,6 +5,7 @@
 add_library(vkinsitu_cuda STATIC
   cuda_devices.cu
   vulkan_device.cpp
+  link_bandwidth.cpp
   external_memory.cpp
   external_timeline.cpp
   queue_ownership.cpp

@@ -296,6 +296,21 @@ class InvariantTest(MpiTestCase):
         for f in failures:
             print("    NOT IDENTICAL: " + f, file=sys.stderr)
 
+    def test_placement_changes_nothing_in_the_image(self):
+        # Schedule rank 0 (which writes the image) lands on another process: same bytes.
+        ref = self.reference("random:3000:5", "40x28")
+        for ranks, placement, strategy in [(3, "2,0,1", "binary-swap"),
+                                           (4, "3,1,0,2", "radix-k")]:
+            with self.subTest(ranks=ranks, placement=placement):
+                d = tempfile.mkdtemp(dir=self.dir, prefix="case-")
+                r = self.mpirun(ranks, render_args("random:3000:5", "40x28", ALL_OUTS,
+                                                   ["--strategy", strategy,
+                                                    "--placement", placement]), cwd=d)
+                self.assert_ok(r, d, OUT_FILES)
+                for out in OUT_FILES:
+                    self.assertTrue(read_bytes(os.path.join(d, out)) == ref[out],
+                                    out + " differs from the single-rank render" + r.describe())
+
     def test_more_ranks_than_rows(self):
         # A 4x3 image on 7 or 8 ranks (some own no rows): works, same bytes as one rank.
         ref = self.reference("random:300:7", "4x3")
@@ -504,7 +519,9 @@ class FaultTest(MpiTestCase):
     def test_bad_flag_values(self):
         for flag, value, ranks in [("--codec", "zip", 2), ("--strategy", "fastest", 2),
                                    ("--partition", "cubes", 3), ("--gather", "all", 2),
-                                   ("--combine", "gpu", 2), ("--radix", "4,x", 2)]:
+                                   ("--combine", "gpu", 2), ("--radix", "4,x", 2),
+                                   ("--placement", "0,0,1", 3), ("--placement", "1,0", 3),
+                                   ("--placement", "auto", 2)]:
             keywords = [flag, "'x'" if flag == "--radix" else value]
             with self.subTest(flag=flag, value=value):
                 r = self.mpirun(ranks, render_args("random:200:3", "32x32", ALL_OUTS,
