@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The paper's Figures 9-12 on this machine: stage breakdown (render, transfer, combine) of GGG,
 # GCG and GCC at 1024x1024, 2048x1024 and 8192x2048 with 6 000 000 particles on P ranks sharing
-# the GPU, as one markdown table, then the combine alone on P virtual ranks (local transport).
+# the GPU (or one GPU each: ranks bind to GPUs by local rank), as one markdown table, then the
+# combine alone on P virtual ranks (local transport) unless EXTRAS=0.
 #
 #   bench/pipelines.sh [BUILD_DIR]    (default: build; env: RANKS=8 PARTICLES=6000000
 #                                       STRATEGY=binary-swap TRANSPORT=cuda-ipc REPEAT=3,
-#                                       SIZES="1024x1024 ..." PIPELINES="ggg gcg gcc")
+#                                       SIZES="1024x1024 ..." PIPELINES="ggg gcg gcc"
+#                                       PLACEMENT=identity|auto|LIST EXTRAS=1)
 #
 # Per cell the best of REPEAT runs (by composite time) is kept. Columns, from rank 0's JSON:
 # render = slowest rank's render, composite = colour composite (executor, gather included),
@@ -17,6 +19,8 @@ BIN=$BUILD/apps/vkinsitu
 RANKS=${RANKS:-8}
 PARTICLES=${PARTICLES:-6000000}
 STRATEGY=${STRATEGY:-binary-swap}
+PLACEMENT=${PLACEMENT:-identity}
+EXTRAS=${EXTRAS:-1}
 TRANSPORT=${TRANSPORT:-cuda-ipc}
 REPEAT=${REPEAT:-3}
 read -ra SIZES <<< "${SIZES:-1024x1024 2048x1024 8192x2048}"
@@ -35,6 +39,7 @@ for size in "${SIZES[@]}"; do
     for ((i = 0; i < REPEAT; i++)); do
       mpirun --oversubscribe -np "$RANKS" "$BIN" render --particles "random:$PARTICLES:1" \
         --size "$size" --out "$WORK/o.png" --strategy "$STRATEGY" --pipeline "$pipeline" \
+        --placement "$PLACEMENT" \
         "${extra[@]}" --json > "$WORK/$pipeline-$size-$i.json"
     done
   done
@@ -57,7 +62,7 @@ def cell(pipeline, size):
     render = max(r["render_ms"] for r in c["per_rank"])
     return c["transport"], c["combine"], render, c["color_ms"] - combine, combine, c["color_ms"]
 
-print("P = %s ranks sharing one GPU, %s particles, %s, exact codec; ms (best of %d)\n"
+print("P = %s ranks, %s particles, %s, exact codec; ms (best of %d)\n"
       % (ranks, particles, strategy, repeat))
 print("| size | pipeline | transport | combine | render | transfer | combine ms | composite "
       "| render + composite |")
@@ -78,6 +83,7 @@ for size in sizes:
 PY
 
 # The combine alone, on virtual ranks in one process (no transfer cost to speak of).
+[[ $EXTRAS == 0 ]] && exit 0
 if [[ -x $BUILD/bench/bench_composite ]]; then
   echo
   echo "Combine on $RANKS virtual ranks (local transport, bench_composite --mode sweep):"
