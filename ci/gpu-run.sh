@@ -12,19 +12,7 @@ out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests render accuracy pipelines demo} "
 B=${BUILD:-build-gpu}
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-if ! ls /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json >/dev/null 2>&1; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-fi
-# CTest files hold the absolute paths of the machine that configured the build.
-build_root=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$B/CMakeCache.txt")
-if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
-  mkdir -p "$(dirname "$build_root")" && ln -s "$(pwd)" "$build_root"
-fi
-export VKINSITU_DEVICE=gpu
-# mpirun runs as root on these machines.
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+. ci/gpu-env.sh
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"
 

@@ -12,16 +12,9 @@ cd "$(dirname "$0")/.."
 build=${BUILD:-build-cuda}
 out=${OUT:-out}
 mkdir -p "$out"
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-if ! ls /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json >/dev/null 2>&1; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-fi
-build_root=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt")
-if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
-  mkdir -p "$(dirname "$build_root")" && ln -s "$(pwd)" "$build_root"
-fi
-export VKINSITU_DEVICE=gpu VKINSITU_VALIDATION=1
+B=$build
+. ci/gpu-env.sh
+export VKINSITU_VALIDATION=1
 status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
 

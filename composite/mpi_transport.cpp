@@ -6,17 +6,10 @@
 #include <vector>
 
 #include "util/error.hpp"
+#include "util/mpi_check.hpp"
 
 namespace vki::composite {
 namespace {
-
-void check_mpi(int result, const char* what) {
-  if (result == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int length = 0;
-  MPI_Error_string(result, text, &length);
-  throw Error(std::string(what) + ": " + std::string(text, length));
-}
 
 class MpiTransport : public Transport {
  public:

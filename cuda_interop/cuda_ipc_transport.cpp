@@ -68,19 +68,9 @@ class CudaIpcTransport : public DeviceTransport {
   }
 
   Completion wait_any(std::span<Request> requests) override {
-    for (;;) {
-      for (size_t i = 0; i < requests.size(); ++i) {
-        if (requests[i] == kNoRequest) continue;
-        Operation& op = *operations_.at(static_cast<size_t>(requests[i]));
-        if (!op.complete()) continue;
-        requests[i] = kNoRequest;
-        op.returned = true;
-        Completion done{i, op.is_send ? 0 : op.reply};
-        forget_if_all_returned();
-        return done;
-      }
-      progress();
-    }
+    return wait_for_any(
+        operations_, requests, [](const Operation& op) { return op.complete(); },
+        [](const Operation& op) { return op.reply; }, [this] { progress(); });
   }
 
  private:
@@ -135,13 +125,6 @@ class CudaIpcTransport : public DeviceTransport {
     }
     op.reply = op.bytes;
     op.control[1] = control_.send(op.peer, reply_tag(op.tag), bytes_of(op.reply));
-  }
-
-  // Requests are indices; once every operation is reported, start over.
-  void forget_if_all_returned() {
-    for (auto& op : operations_)
-      if (!op->returned) return;
-    operations_.clear();
   }
 
   cudaStream_t stream_ = nullptr;

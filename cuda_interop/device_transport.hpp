@@ -2,6 +2,11 @@
 // all_gather taken from the host transport its control messages use.
 #pragma once
 
+#include <algorithm>
+#include <memory>
+#include <span>
+#include <vector>
+
 #include "composite/transport.hpp"
 
 namespace vki::cuda {
@@ -19,5 +24,30 @@ class DeviceTransport : public composite::Transport {
  protected:
   composite::Transport& control_;
 };
+
+// wait_any over a GPU transport's operations, whose request numbers are indices into
+// `operations`: returns the first of `requests` that is finished(op), calling progress() until
+// one is; once every operation has been reported the list starts over. An operation has
+// `is_send` and `returned`; received(op) is what a receive got.
+template <class Operation, class Finished, class Received, class Progress>
+composite::Completion wait_for_any(std::vector<std::unique_ptr<Operation>>& operations,
+                                   std::span<composite::Request> requests, Finished finished,
+                                   Received received, Progress progress) {
+  for (;;) {
+    for (size_t i = 0; i < requests.size(); ++i) {
+      if (requests[i] == composite::kNoRequest) continue;
+      Operation& op = *operations.at(static_cast<size_t>(requests[i]));
+      if (!finished(op)) continue;
+      requests[i] = composite::kNoRequest;
+      op.returned = true;
+      composite::Completion done{i, op.is_send ? 0 : received(op)};
+      if (std::all_of(operations.begin(), operations.end(),
+                      [](const std::unique_ptr<Operation>& o) { return o->returned; }))
+        operations.clear();
+      return done;
+    }
+    progress();
+  }
+}
 
 }  // namespace vki::cuda

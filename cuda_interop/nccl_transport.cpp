@@ -103,19 +103,9 @@ class NcclTransport : public DeviceTransport {
   }
 
   Completion wait_any(std::span<Request> requests) override {
-    for (;;) {
-      for (size_t i = 0; i < requests.size(); ++i) {
-        if (requests[i] == kNoRequest) continue;
-        Operation& op = *operations_.at(static_cast<size_t>(requests[i]));
-        if (!op.transferred) continue;
-        requests[i] = kNoRequest;
-        op.returned = true;
-        Completion done{i, op.is_send ? 0 : op.size};
-        forget_if_all_returned();
-        return done;
-      }
-      transfer_posted();
-    }
+    return wait_for_any(
+        operations_, requests, [](const Operation& op) { return op.transferred; },
+        [](const Operation& op) { return op.size; }, [this] { transfer_posted(); });
   }
 
  private:
@@ -164,12 +154,6 @@ class NcclTransport : public DeviceTransport {
     VKI_NCCL_CHECK(ncclGroupEnd());
     VKI_CUDA_CHECK(cudaStreamSynchronize(stream_));
     for (Operation* op : posted) op->transferred = true;
-  }
-
-  void forget_if_all_returned() {
-    for (auto& op : operations_)
-      if (!op->returned) return;
-    operations_.clear();
   }
 
   ncclComm_t comm_ = nullptr;

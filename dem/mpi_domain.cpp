@@ -4,17 +4,10 @@
 #include <string>
 
 #include "util/error.hpp"
+#include "util/mpi_check.hpp"
 
 namespace vki::dem {
 namespace {
-
-void check_mpi(int result, const char* what) {
-  if (result == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int length = 0;
-  MPI_Error_string(result, text, &length);
-  throw Error(std::string("dem: ") + what + ": " + std::string(text, length));
-}
 
 int message_count(const std::vector<double>& message) {
   VKI_REQUIRE(message.size() <= static_cast<std::size_t>(INT_MAX), Error,
@@ -27,7 +20,7 @@ constexpr int kCountTag = 71, kDataTag = 72;
 }  // namespace
 
 MpiDomain::MpiDomain(MPI_Comm comm) {
-  check_mpi(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
+  check_mpi(MPI_Comm_dup(comm, &comm_), "dem: MPI_Comm_dup");
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
 }
@@ -43,41 +36,41 @@ std::vector<double> MpiDomain::exchange_with_neighbours(const std::vector<double
   int receive_counts[2] = {0, 0};
   MPI_Request requests[4];
   check_mpi(MPI_Irecv(&receive_counts[0], 1, MPI_INT, lower, kCountTag, comm_, &requests[0]),
-            "MPI_Irecv");
+            "dem: MPI_Irecv");
   check_mpi(MPI_Irecv(&receive_counts[1], 1, MPI_INT, upper, kCountTag, comm_, &requests[1]),
-            "MPI_Irecv");
+            "dem: MPI_Irecv");
   check_mpi(MPI_Isend(&send_counts[0], 1, MPI_INT, lower, kCountTag, comm_, &requests[2]),
-            "MPI_Isend");
+            "dem: MPI_Isend");
   check_mpi(MPI_Isend(&send_counts[1], 1, MPI_INT, upper, kCountTag, comm_, &requests[3]),
-            "MPI_Isend");
-  check_mpi(MPI_Waitall(4, requests, MPI_STATUSES_IGNORE), "MPI_Waitall");
+            "dem: MPI_Isend");
+  check_mpi(MPI_Waitall(4, requests, MPI_STATUSES_IGNORE), "dem: MPI_Waitall");
 
   std::vector<double> received(static_cast<std::size_t>(receive_counts[0]) + receive_counts[1]);
   check_mpi(MPI_Irecv(received.data(), receive_counts[0], MPI_DOUBLE, lower, kDataTag, comm_,
                       &requests[0]),
-            "MPI_Irecv");
+            "dem: MPI_Irecv");
   check_mpi(MPI_Irecv(received.data() + receive_counts[0], receive_counts[1], MPI_DOUBLE, upper,
                       kDataTag, comm_, &requests[1]),
-            "MPI_Irecv");
+            "dem: MPI_Irecv");
   check_mpi(
       MPI_Isend(to_lower.data(), send_counts[0], MPI_DOUBLE, lower, kDataTag, comm_, &requests[2]),
-      "MPI_Isend");
+      "dem: MPI_Isend");
   check_mpi(
       MPI_Isend(to_upper.data(), send_counts[1], MPI_DOUBLE, upper, kDataTag, comm_, &requests[3]),
-      "MPI_Isend");
-  check_mpi(MPI_Waitall(4, requests, MPI_STATUSES_IGNORE), "MPI_Waitall");
+      "dem: MPI_Isend");
+  check_mpi(MPI_Waitall(4, requests, MPI_STATUSES_IGNORE), "dem: MPI_Waitall");
   return received;
 }
 
 double MpiDomain::sum(double value) {
   double total = 0.0;
-  check_mpi(MPI_Allreduce(&value, &total, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  check_mpi(MPI_Allreduce(&value, &total, 1, MPI_DOUBLE, MPI_SUM, comm_), "dem: MPI_Allreduce");
   return total;
 }
 
 uint64_t MpiDomain::sum(uint64_t value) {
   uint64_t total = 0;
-  check_mpi(MPI_Allreduce(&value, &total, 1, MPI_UINT64_T, MPI_SUM, comm_), "MPI_Allreduce");
+  check_mpi(MPI_Allreduce(&value, &total, 1, MPI_UINT64_T, MPI_SUM, comm_), "dem: MPI_Allreduce");
   return total;
 }
 
