@@ -64,6 +64,7 @@ int run_render(const RenderFlags& f) {
   check_outputs(f);
   choose_pipeline(f);              // vetted on one rank too, though nothing is composited there
   parse_extent(f.size, "--size");  // before the load, which may be slow
+  const RasterOptions options = raster_options(f);
 
   Clock::time_point load_start = Clock::now();
   Particles particles = load_input(f.particles, f.scalar_column);
@@ -71,7 +72,7 @@ int run_render(const RenderFlags& f) {
   FrameRequest request = make_request(f, particles, particle_bounds(particles));
 
   vk::Context context(vk::ContextOptions{f.device});
-  ComputeRasterizer rasterizer(context, RasterOptions{.renderer = parse_renderer(f.renderer)});
+  ComputeRasterizer rasterizer(context, options);
   Frame frame = rasterizer.render(particles, request);
   VKI_REQUIRE(context.validation_messages() == 0, Error,
               "the Vulkan validation layer reported " << context.validation_messages()
@@ -107,6 +108,10 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--renderer", f->renderer,
                   "compute: compute-shader rasterizer; graphics: vertex/fragment pipeline twin")
+      ->capture_default_str();
+  cmd->add_option("--screen-bins", f->screen_bins,
+                  "auto | on | off: compute renderer reads particles sorted by screen bin (auto: "
+                  "key images over 32 MiB)")
       ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")

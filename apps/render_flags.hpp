@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/particles.hpp"
+#include "render/compute_rasterizer.hpp"
 #include "render/frame.hpp"
 #include "util/clock.hpp"
 #include "vk/device_info.hpp"
@@ -18,7 +19,7 @@ struct RenderFlags {
   std::string particles, out, size = "1024x1024", camera, view, shading = "phong";
   std::string color_by = "auto", scalar_column, scalar_range, background = "26,26,26";
   std::string color = "230,150,60", depth_out, id_out, device = "auto", quality = "exact";
-  std::string renderer = "compute";
+  std::string renderer = "compute", screen_bins = "auto";
   double splat_below = FrameRequest{}.splat_below_px;
   // Sort-last, under an MPI launcher:
   std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";
@@ -40,6 +41,9 @@ PipelineChoice choose_pipeline(const RenderFlags& f);
 
 // load_particles, with running out of host memory reported as bad input naming the spec.
 Particles load_input(const std::string& spec, const std::string& scalar_column);
+
+// --renderer and --screen-bins as the rasterizer's options; throws UsageError for bad values.
+RasterOptions raster_options(const RenderFlags& f);
 
 // Throws UsageError unless every output path has the right extension, an existing directory,
 // and names a file distinct from the other outputs.

@@ -51,6 +51,10 @@ void check_outputs(const RenderFlags& f) {
                                    << "; they must name different files");
 }
 
+RasterOptions raster_options(const RenderFlags& f) {
+  return {.renderer = parse_renderer(f.renderer), .screen_bins = parse_screen_bins(f.screen_bins)};
+}
+
 FrameRequest make_request(const RenderFlags& f, const Particles& particles, const Bounds& bounds) {
   FrameRequest r;
   Extent size = parse_extent(f.size, "--size");
@@ -110,6 +114,7 @@ nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::
         {"in_view", c.in_view()},
         {"large_footprint", c.large},
         {"splats", c.splats}}},
+      {"screen_binned", frame.screen_binned},
       {"timings_ms",
        {{"load", load_ms},
         {"upload", frame.timings.upload_ms},

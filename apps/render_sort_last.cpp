@@ -234,8 +234,7 @@ int run(Transport& t, const RenderFlags& f) {
 #endif
   collectively(t, "opening the Vulkan device", [&] {
     context = std::make_unique<vk::Context>(vk::ContextOptions{device_request});
-    rasterizer = std::make_unique<ComputeRasterizer>(
-        *context, RasterOptions{.renderer = parse_renderer(f.renderer)});
+    rasterizer = std::make_unique<ComputeRasterizer>(*context, raster_options(f));
   });
   std::unique_ptr<Transport> gpu_transport;
 #ifdef VKINSITU_HAVE_CUDA

@@ -2,6 +2,7 @@
 // median of each stage with the device named. Speed goals live here, never in tests.
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
+//                [--screen-bins auto|on|off]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   std::string spec = "random:1000000", size = "1024x1024", device = "auto";
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
-  std::string renderer = "compute";
+  std::string renderer = "compute", screen_bins = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--order", order, "input | morton (sort the particles first, see spatial_order)")
       ->check(CLI::IsMember({"input", "morton"}))
+      ->capture_default_str();
+  app.add_option("--screen-bins", screen_bins, "auto | on | off (screen-binned order)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--quality", quality, "exact | fast")->capture_default_str();
   app.add_option("--splat-below", splat_below, "fast: splat radius threshold, pixels")
@@ -68,11 +72,13 @@ int main(int argc, char** argv) {
     vki::vk::Context context(vki::vk::ContextOptions{device});
     vki::RasterOptions options;
     options.large_threshold = large_threshold;
-    options.renderer = renderer == "graphics" ? vki::Renderer::Graphics : vki::Renderer::Compute;
+    options.renderer = vki::parse_renderer(renderer);
+    options.screen_bins = vki::parse_screen_bins(screen_bins);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, resolve, readback, total;
     vki::FrameCounts counts;
+    bool binned = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
@@ -81,6 +87,7 @@ int main(int argc, char** argv) {
       readback.push_back(f.timings.readback_ms);
       total.push_back(f.timings.total_ms);
       counts = f.counts;
+      binned = f.screen_binned;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -93,6 +100,7 @@ int main(int argc, char** argv) {
         {"shading", shading},
         {"view", view},
         {"large_threshold", large_threshold},
+        {"screen_binned", binned},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
         {"splats", counts.splats},

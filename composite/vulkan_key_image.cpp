@@ -31,7 +31,7 @@ VulkanKeyImage::VulkanKeyImage(vk::Context& context, vk::Buffer& keys, uint32_t 
 
 void VulkanKeyImage::read(Region region, std::span<uint64_t> out) {
   VKI_REQUIRE(out.size() == pixels(region), Error, "read of a region into a span of another size");
-  keys_.read(std::as_writable_bytes(out), offset(region));
+  keys_.read(std::as_writable_bytes(out), readback_, offset(region));
 }
 
 void VulkanKeyImage::receive(Region region, std::span<const std::byte> message,
@@ -57,14 +57,14 @@ void VulkanKeyImage::receive(Region region, std::span<const std::byte> message,
 
 void VulkanKeyImage::quantize(const PixelCodec& codec) {
   scratch_.resize(uint64_t{width_} * height_);
-  keys_.read(std::as_writable_bytes(std::span(scratch_)));
+  keys_.read(std::as_writable_bytes(std::span(scratch_)), readback_);
   codec.quantize(scratch_);
   keys_.upload(std::as_bytes(std::span(scratch_)));
 }
 
 DepthRange VulkanKeyImage::depth_range() {
   scratch_.resize(uint64_t{width_} * height_);
-  keys_.read(std::as_writable_bytes(std::span(scratch_)));
+  keys_.read(std::as_writable_bytes(std::span(scratch_)), readback_);
   return composite::depth_range(scratch_);
 }
 

@@ -34,6 +34,7 @@ class VulkanKeyImage : public KeyImage {
   vk::Buffer& keys_;
   uint32_t width_, height_;
   vk::Buffer incoming_;  // device copy of the last received region
+  vk::Buffer readback_;  // staging of reads, kept between frames
   std::vector<uint64_t> scratch_;
 };
 

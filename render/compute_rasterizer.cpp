@@ -43,6 +43,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t))),
       large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
+      bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
+      bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
+      bin_scatter_pass_(context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t))),
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
@@ -54,6 +57,19 @@ Renderer parse_renderer(const std::string& text) {
   if (text == "compute") return Renderer::Compute;
   if (text == "graphics") return Renderer::Graphics;
   throw UsageError("--renderer: expected compute or graphics, got '" + text + "'");
+}
+
+ScreenBins parse_screen_bins(const std::string& text) {
+  if (text == "auto") return ScreenBins::Auto;
+  if (text == "on") return ScreenBins::On;
+  if (text == "off") return ScreenBins::Off;
+  throw UsageError("--screen-bins: expected auto, on or off, got '" + text + "'");
+}
+
+bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
+  if (graphics_pass_ || particle_count_ == 0) return false;
+  if (options_.screen_bins != ScreenBins::Auto) return options_.screen_bins == ScreenBins::On;
+  return uint64_t{request.width} * request.height * sizeof(uint64_t) > kAutoBinnedKeyBytes;
 }
 
 // By default, room for 16 screens' worth of tiles (at least 16384 items). Past that the
@@ -84,58 +100,88 @@ void ComputeRasterizer::check_request(const FrameRequest& request) const {
       "--splat-below: expected a finite number of pixels >= 0, got " << request.splat_below_px);
 }
 
+uint64_t ComputeRasterizer::chunk_particles() const {
+  if (options_.chunk_particles) return options_.chunk_particles;
+  return context_.info().max_memory_allocation_size / (4 * sizeof(float));
+}
+
+void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
+                           bool with_scalars, uint64_t chunk_particles) {
+  const uint64_t n = particles.size(), chunk = std::min(n, chunk_particles);
+  const uint64_t per_particle =
+      16 + (with_scalars ? 4 : 0) + (particles.global_index.empty() ? 0 : 4);
+  const uint64_t bytes = n * per_particle + 2 * chunk * sizeof(uint32_t);  // + large list, order
+  VKI_REQUIRE(bytes <= info.device_local_heap_bytes, UsageError,
+              particles.source << ": " << n << " particles need " << bytes
+                               << " bytes of device memory (" << per_particle
+                               << " per particle, plus work buffers); " << info.name << " has "
+                               << info.device_local_heap_bytes
+                               << " bytes in its largest device-local heap");
+}
+
 void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request,
                                Frame& frame) {
   Clock::time_point start = Clock::now();
   check_request(request);
-  uint64_t n = particles.size();
-  uint64_t limit = context_.info().max_memory_allocation_size / (4 * sizeof(float));
-  VKI_REQUIRE(n < UINT32_MAX && n <= limit, UsageError,
-              particles.source << ": " << n << " particles need " << n * 16
-                               << " bytes in one buffer; " << context_.info().name
-                               << " allows at most " << std::min<uint64_t>(limit, UINT32_MAX - 1)
-                               << " particles (" << context_.info().max_memory_allocation_size
-                               << " bytes)");
+  const uint64_t n = particles.size();
+  // IDs are 32-bit key payloads, and UINT32_MAX marks the background.
+  VKI_REQUIRE(n < UINT32_MAX, UsageError,
+              particles.source << ": " << n << " particles; at most " << UINT32_MAX - 1
+                               << " per rank (particle IDs are 32-bit)");
   VKI_REQUIRE(
       !particles.has_scalar() || particles.scalar.size() == n, UsageError,
       particles.source << ": " << particles.scalar.size() << " scalars for " << n << " particles");
   VKI_REQUIRE(particles.global_index.empty() || particles.global_index.size() == n, UsageError,
               particles.source << ": " << particles.global_index.size() << " global indices for "
                                << n << " particles");
-  // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
-  // distance from the eye, not of the distance from the origin.
-  prepare(request, n, frame);
-  reserve(context_, spheres_, std::max<uint64_t>(n, 1) * 16, vk::MemoryIntent::DeviceLocal);
-  const glm::dvec3 eye = request.camera.eye;
-  spheres_.upload_generated(
-      n * 16,
-      [&](std::span<std::byte> chunk, VkDeviceSize offset) {
-        float* out = reinterpret_cast<float*>(chunk.data());
-        const Sphere* in = particles.spheres.data() + offset / 16;
-        parallel_for(chunk.size() / 16, [&](uint64_t begin, uint64_t end) {
-          for (uint64_t i = begin; i < end; ++i) {
-            out[4 * i + 0] = static_cast<float>(in[i].x - eye.x);
-            out[4 * i + 1] = static_cast<float>(in[i].y - eye.y);
-            out[4 * i + 2] = static_cast<float>(in[i].z - eye.z);
-            out[4 * i + 3] = static_cast<float>(in[i].radius);
-          }
-        });
-      },
-      staging_);
   const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
-  if (with_scalars) {
-    std::vector<float> scalars(particles.scalar.begin(), particles.scalar.end());
-    reserve(context_, scalars_, std::max<uint64_t>(n, 1) * sizeof(float),
-            vk::MemoryIntent::DeviceLocal);
-    scalars_.upload(bytes_of(scalars));
-  }
-  has_ids_ = !particles.global_index.empty();
-  if (has_ids_) {
-    reserve(context_, ids_, n * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-    ids_.upload(bytes_of(particles.global_index));
+  check_particle_memory(context_.info(), particles, with_scalars, chunk_particles());
+  prepare(request, n, std::min(n, chunk_particles()), frame);
+  const uint64_t per_chunk = chunk_particles();
+  const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
+  if (uploaded_.size() < chunks) uploaded_.resize(chunks);
+  chunks_.clear();
+  const glm::dvec3 eye = request.camera.eye;
+  for (uint64_t c = 0; c < chunks; ++c) {
+    const uint64_t first = c * per_chunk, count = std::min(per_chunk, n - first);
+    ChunkBuffers& b = uploaded_[c];
+    reserve(context_, b.spheres, std::max<uint64_t>(count, 1) * 16, vk::MemoryIntent::DeviceLocal);
+    // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
+    // distance from the eye, not of the distance from the origin.
+    b.spheres.upload_generated(
+        count * 16,
+        [&](std::span<std::byte> bytes, VkDeviceSize offset) {
+          float* out = reinterpret_cast<float*>(bytes.data());
+          const Sphere* in = particles.spheres.data() + first + offset / 16;
+          parallel_for(bytes.size() / 16, [&](uint64_t begin, uint64_t end) {
+            for (uint64_t i = begin; i < end; ++i) {
+              out[4 * i + 0] = static_cast<float>(in[i].x - eye.x);
+              out[4 * i + 1] = static_cast<float>(in[i].y - eye.y);
+              out[4 * i + 2] = static_cast<float>(in[i].z - eye.z);
+              out[4 * i + 3] = static_cast<float>(in[i].radius);
+            }
+          });
+        },
+        staging_);
+    Chunk chunk{b.spheres.address(), 0, 0, first, count};
+    if (with_scalars) {
+      std::vector<float> scalars(particles.scalar.begin() + first,
+                                 particles.scalar.begin() + first + count);
+      reserve(context_, b.scalars, std::max<uint64_t>(count, 1) * sizeof(float),
+              vk::MemoryIntent::DeviceLocal);
+      b.scalars.upload(bytes_of(scalars));
+      chunk.scalars = b.scalars.address();
+    }
+    if (!particles.global_index.empty()) {
+      reserve(context_, b.ids, std::max<uint64_t>(count, 1) * sizeof(uint32_t),
+              vk::MemoryIntent::DeviceLocal);
+      b.ids.upload(std::as_bytes(std::span(particles.global_index).subspan(first, count)));
+      chunk.ids = b.ids.address();
+    }
+    chunks_.push_back(chunk);
   }
   scalar_range_ = scalar_range(request.style, particles);
-  source_ = {spheres_.address(), with_scalars ? scalars_.address() : 0, glm::vec3(0.0f)};
+  origin_ = glm::vec3(0.0f);
   frame.timings.upload_ms += ms_since(start);
 }
 
@@ -151,16 +197,18 @@ void ComputeRasterizer::use_shared(const SharedSpheres& shared, const FrameReque
                                          << shared.count << " float32 values");
   VKI_REQUIRE(shared.count < UINT32_MAX, UsageError,
               shared.count << " shared particles: at most " << UINT32_MAX - 1 << " per frame");
-  prepare(request, shared.count, frame);
-  has_ids_ = false;
+  prepare(request, shared.count, shared.count, frame);
   scalar_range_ = shared.scalar_range;
+  chunks_ = {{shared.spheres->address(), shared.scalars ? shared.scalars->address() : 0, 0, 0,
+              shared.count}};
   // The shaders subtract `origin` from every position: the eye, in the buffer's frame.
-  source_ = {shared.spheres->address(), shared.scalars ? shared.scalars->address() : 0,
-             glm::vec3(request.camera.eye - shared.origin)};
+  origin_ = glm::vec3(request.camera.eye - shared.origin);
 }
 
-void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, Frame& frame) {
-  reserve(context_, large_list_, (n + 1) * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, uint64_t largest_chunk,
+                                Frame& frame) {
+  reserve(context_, large_list_, (largest_chunk + 1) * sizeof(uint32_t),
+          vk::MemoryIntent::DeviceLocal);
   reserve(context_, large_tiles_, 8 + large_tile_capacity(request) * 8,
           vk::MemoryIntent::DeviceLocal);
   const uint64_t pixels = uint64_t{request.width} * request.height;
@@ -172,24 +220,48 @@ void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, Frame& 
   frame.counts.input = n;
 }
 
-void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request) {
+// The counting sort of shaders/common/screen_bins.glsl: tally, scan, scatter.
+void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count) {
+  constexpr uint64_t kPerGroup = uint64_t{256} * glsl::kBinnedPerThread;
+  const vk::Grid grid = vk::grid_for((count + kPerGroup - 1) / kPerGroup,
+                                     context_.info().max_compute_work_group_count[0]);
+  bin_count_pass_.dispatch(cb, &params, grid.x, grid.y);
+  vk::compute_to_compute_barrier(cb);
+  bin_scan_pass_.dispatch(cb, &params, 1);
+  vk::compute_to_compute_barrier(cb);
+  bin_scatter_pass_.dispatch(cb, &params, grid.x, grid.y);
+  vk::compute_to_compute_barrier(cb);
+}
+
+// One command buffer for all chunks: each reads its own RasterParams slot and starts with
+// empty large-pass lists and bins; the keys and counters accumulate over the chunks.
+void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request,
+                                      bool binned) {
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
-  vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
-  vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
-  vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
-              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-  uint64_t params = params_.address();
-  if (graphics_pass_) {
-    graphics_pass_->record(cb, params, request.width, request.height, particle_count_);
-  } else {
-    vk::Grid grid = vk::grid_for((particle_count_ + kSmallGroup - 1) / kSmallGroup,
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    if (c > 0)
+      vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
+    vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
+    if (binned) vkCmdFillBuffer(cb, bins_.handle(), 0, VK_WHOLE_SIZE, 0);
+    vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
+                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    const uint64_t count = chunks_[c].count;
+    uint64_t params = params_.address() + c * sizeof(glsl::RasterParams);
+    if (graphics_pass_) {
+      graphics_pass_->record(cb, params, request.width, request.height, count);
+      continue;
+    }
+    if (binned) record_screen_bins(cb, params, count);
+    vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup,
                                  context_.info().max_compute_work_group_count[0]);
     small_pass_.dispatch(cb, &params, grid.x, grid.y);
     vk::compute_to_compute_barrier(cb);
-    large_pass_.dispatch(cb, &params, particle_count_ ? options_.large_groups : 0);
+    large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
   }
   vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_WRITE_BIT,
               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
@@ -202,14 +274,11 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   const CameraBasis basis = camera_basis(request.camera, request.width, request.height);
   auto [scalar_lo, scalar_hi] = scalar_range_;
   glsl::RasterParams p{};
-  p.spheres = source_.spheres;
-  p.scalars = request.style.color_by == ColorBy::Scalar ? source_.scalars : 0;
-  p.ids = has_ids_ ? ids_.address() : 0;
   p.keys = keys_.address();
   p.large_tiles = large_tiles_.address();
   p.large_list = large_list_.address();
   p.counters = counters_.address();
-  p.origin = source_.origin;
+  p.origin = origin_;
   p.tan_x = static_cast<float>(basis.tan_x);
   p.tan_y = static_cast<float>(basis.tan_y);
   p.right = glm::vec3(basis.right);
@@ -217,7 +286,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.forward = glm::vec3(basis.forward);
   p.width = request.width;
   p.height = request.height;
-  p.count = static_cast<uint32_t>(particle_count_);
   p.payload = static_cast<uint32_t>(payload);
   p.shading = static_cast<uint32_t>(request.style.shading);
   p.color_by = static_cast<uint32_t>(request.style.color_by);
@@ -230,13 +298,35 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.splat_below =
       request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
-  std::memcpy(params_.mapped(), &p, sizeof p);
+  const bool binned = screen_binned(request);
+  if (binned) {
+    uint64_t largest_chunk = 0;
+    for (const Chunk& chunk : chunks_) largest_chunk = std::max(largest_chunk, chunk.count);
+    reserve(context_, order_, largest_chunk * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
+            vk::MemoryIntent::DeviceLocal);
+    p.order = order_.address();
+    p.bins = bins_.address();
+    p.bin_width = (request.width + glsl::kScreenBinsX - 1) / glsl::kScreenBinsX;
+    p.bin_height = (request.height + glsl::kScreenBinsX - 1) / glsl::kScreenBinsX;
+  }
+  frame.screen_binned = binned;
+  reserve(context_, params_, chunks_.size() * sizeof p, vk::MemoryIntent::Upload);
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    const Chunk& chunk = chunks_[c];
+    p.spheres = chunk.spheres;
+    p.scalars = request.style.color_by == ColorBy::Scalar ? chunk.scalars : 0;
+    p.ids = chunk.ids;
+    p.count = static_cast<uint32_t>(chunk.count);
+    p.first_index = static_cast<uint32_t>(chunk.first);
+    std::memcpy(static_cast<std::byte*>(params_.mapped()) + c * sizeof p, &p, sizeof p);
+  }
 
   vk::Timestamps timestamps(context_, 2);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
-    record_raster(cb, request);
+    record_raster(cb, request, binned);
     timestamps.write(cb, 1);
   });
   if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
@@ -279,11 +369,11 @@ void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame) {
   Clock::time_point start = Clock::now();
   if (request.want_rgba) {
     frame.rgba.resize(pixels);
-    rgba_.read(std::as_writable_bytes(std::span(frame.rgba)));
+    rgba_.read(std::as_writable_bytes(std::span(frame.rgba)), readback_);
   }
   if (request.want_depth) {
     frame.depth.resize(pixels);
-    depth_.read(std::as_writable_bytes(std::span(frame.depth)));
+    depth_.read(std::as_writable_bytes(std::span(frame.depth)), readback_);
   }
   frame.timings.readback_ms += ms_since(start);
 }
@@ -292,7 +382,7 @@ void ComputeRasterizer::read_ids(Frame& frame) {
   Clock::time_point start = Clock::now();
   const uint64_t pixels = uint64_t{frame.width} * frame.height;
   std::vector<uint64_t> keys(pixels);
-  keys_.read(std::as_writable_bytes(std::span(keys)));
+  keys_.read(std::as_writable_bytes(std::span(keys)), readback_);
   frame.ids.resize(pixels);
   for (uint64_t i = 0; i < pixels; ++i)
     frame.ids[i] = keys[i] == kBackgroundKey ? -1 : int64_t{key_payload(keys[i])};

@@ -1,15 +1,16 @@
 // The compute-shader sphere rasterizer (DESIGN.md, "Compute-shader rasterization first"). Each
-// sphere is projected by one thread; footprints up to `large_threshold` pixels are drawn by that
-// thread, bigger ones are cut into tiles that a second pass spreads over many workgroups. Every
-// covered pixel gets the exact ray-sphere entry distance and an atomicMin of its 64-bit key. A
-// decode pass turns colour keys into RGBA8 and depth on the device, so only the requested arrays
-// are read back.
+// sphere is projected by one thread (in screen-binned order for big images); footprints up to
+// `large_threshold` pixels are drawn by that thread, bigger ones are cut into tiles that a second
+// pass spreads over many workgroups. Every covered pixel gets the exact ray-sphere entry distance
+// and an atomicMin of its 64-bit key. A decode pass turns colour keys into RGBA8 and depth on the
+// device, so only the requested arrays are read back.
 //
 // Positions reach the GPU relative to the eye: the host subtracts the eye in double precision
 // before converting to float32, which keeps scenes far from the origin precise.
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "io/particles.hpp"
 #include "render/frame.hpp"
@@ -24,12 +25,21 @@ namespace vki {
 enum class Renderer { Compute, Graphics };
 Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphics`
 
+// Whether the compute renderer's pass 1 reads the particles in screen-binned order
+// (shaders/common/screen_bins.glsl). Auto: when the key image exceeds kAutoBinnedKeyBytes, past
+// which scattered key accesses miss the GPU's cache (measured, docs/performance.md).
+enum class ScreenBins { Auto, On, Off };
+ScreenBins parse_screen_bins(const std::string& text);  // `--screen-bins auto|on|off`
+constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
+
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;
+  ScreenBins screen_bins = ScreenBins::Auto;
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
+  uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
 };
 
 // Zero copy: spheres another API (CUDA) writes into Vulkan buffers, rendered in place. `spheres`
@@ -43,6 +53,11 @@ struct SharedSpheres {
   glm::dvec3 origin{0.0};
   std::pair<double, double> scalar_range{0.0, 1.0};  // colour map range of the scalars
 };
+
+// Refuses, with how many bytes it needs, an upload of `particles` (16 bytes each, 4 more for a
+// scalar or a global index, plus per-chunk work buffers) that the device's memory cannot hold.
+void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
+                           bool with_scalars, uint64_t chunk_particles);
 
 enum class Payload : uint32_t { Color = 0, Id = 1 };  // raster_params.glsl kPayload*
 
@@ -67,27 +82,40 @@ class ComputeRasterizer {
 
   // The largest width*height this device can render in one key buffer.
   uint64_t max_pixels() const;
+  // Particles per sphere buffer: more are uploaded into several buffers, rendered in turn.
+  uint64_t chunk_particles() const;
 
  private:
   void check_request(const FrameRequest& request) const;
-  void prepare(const FrameRequest& request, uint64_t particles, Frame& frame);
-  void record_raster(VkCommandBuffer cb, const FrameRequest& request);
+  void prepare(const FrameRequest& request, uint64_t particles, uint64_t largest_chunk,
+               Frame& frame);
+  bool screen_binned(const FrameRequest& request) const;
+  void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned);
+  void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
 
   vk::Context& context_;
   RasterOptions options_;
   const vk::ComputePipeline &small_pass_, &large_pass_, &decode_pass_;
+  const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
-  vk::Buffer spheres_, scalars_, ids_, large_tiles_, large_list_, counters_, params_;
+  struct ChunkBuffers {                                // one upload chunk's particle data
+    vk::Buffer spheres, scalars, ids;
+  };
+  std::vector<ChunkBuffers> uploaded_;
+  vk::Buffer large_tiles_, large_list_, counters_, params_;
+  vk::Buffer order_, bins_;  // screen-binned order: a slot per particle, the bins' tallies
   vk::Buffer keys_, rgba_, depth_;
-  vk::Buffer staging_;  // reused by uploads on devices whose memory the host cannot map
+  vk::Buffer staging_;   // reused by uploads on devices whose memory the host cannot map
+  vk::Buffer readback_;  // and by readbacks
   uint64_t particle_count_ = 0;
-  bool has_ids_ = false;
   std::pair<double, double> scalar_range_{0, 1};
-  struct Source {  // what render_keys reads: our own upload, or a shared buffer
-    uint64_t spheres = 0, scalars = 0;
-    glm::vec3 origin{0.0f};
-  } source_;
+  struct Chunk {  // what one pass of render_keys reads: our own upload, or a shared buffer
+    uint64_t spheres = 0, scalars = 0, ids = 0;  // device addresses; 0: none
+    uint64_t first = 0, count = 0;               // the particles' indices, first + [0, count)
+  };
+  std::vector<Chunk> chunks_;
+  glm::vec3 origin_{0.0f};  // subtracted from the chunks' positions in the shaders
 };
 
 }  // namespace vki

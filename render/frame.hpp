@@ -47,6 +47,7 @@ struct Frame {
   std::vector<int64_t> ids;
   FrameCounts counts;
   FrameTimings timings;
+  bool screen_binned = false;  // pass 1 read the particles in screen-binned order
 };
 
 }  // namespace vki

@@ -1,10 +1,10 @@
 #version 460
-// Compute rasterizer, pass 1: one thread per particle. Skips invalid particles, draws sub-pixel
-// ones as one-pixel splats in fast quality, culls those that cover no pixel center, draws
-// footprints of up to large_threshold pixels itself, and hands bigger ones to pass 2
-// (rasterize_large.comp) as work items of kTilesPerItem tiles each, so a footprint of a million
-// pixels is spread over hundreds of workgroups. If the item list is full the particle goes to
-// the whole-particle list instead (one workgroup for all its pixels).
+// Compute rasterizer, pass 1: one thread per particle (in input or screen-binned order). Skips
+// invalid particles, draws sub-pixel ones as one-pixel splats in fast quality, culls those that
+// cover no pixel center, draws footprints of up to large_threshold pixels itself, and hands bigger
+// ones to pass 2 (rasterize_large.comp) as work items of kTilesPerItem tiles each, so a footprint
+// of a million pixels is spread over hundreds of workgroups. If the item list is full the particle
+// goes to the whole-particle list instead (one workgroup for all its pixels).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
 
@@ -14,9 +14,11 @@ layout(local_size_x = 128) in;
 
 void main() {
   RasterParams p = pc.params;
-  uint index =
+  uint thread =
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
-  bool in_range = index < p.count;
+  bool in_range = thread < p.count;
+  // The particle: this thread's, or in screen-binned order its slot's (common/screen_bins.glsl).
+  uint index = in_range && p.order != 0ul ? Order(p.order).v[thread] : thread;
   vec4 sphere = in_range ? Spheres(p.spheres).s[index] : vec4(0.0);
   bool valid = in_range && sphere_valid(sphere);
   vec3 c;

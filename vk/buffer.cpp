@@ -179,6 +179,11 @@ void Buffer::copy_through(Buffer& staging, VkDeviceSize offset, VkDeviceSize siz
 }
 
 void Buffer::read(std::span<std::byte> bytes, VkDeviceSize offset) const {
+  Buffer staging;
+  read(bytes, staging, offset);
+}
+
+void Buffer::read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offset) const {
   VKI_REQUIRE(
       offset + bytes.size() <= size_, Error,
       "read of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
@@ -187,8 +192,9 @@ void Buffer::read(std::span<std::byte> bytes, VkDeviceSize offset) const {
     std::memcpy(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());
     return;
   }
-  Buffer staging(*context_, std::min<VkDeviceSize>(bytes.size(), kStagingChunk),
-                 MemoryIntent::Readback);
+  const VkDeviceSize chunk = std::min<VkDeviceSize>(bytes.size(), kStagingChunk);
+  if (!staging || staging.intent_ != MemoryIntent::Readback || staging.size() < chunk)
+    staging = Buffer(*context_, chunk, MemoryIntent::Readback);
   for (VkDeviceSize done = 0; done < bytes.size(); done += staging.size()) {
     VkDeviceSize n = std::min<VkDeviceSize>(staging.size(), bytes.size() - done);
     context_->submit_and_wait([&](VkCommandBuffer cb) {

@@ -46,6 +46,10 @@ class Buffer {
   using Fill = std::function<void(std::span<std::byte> chunk, VkDeviceSize offset)>;
   void upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging);
   void read(std::span<std::byte> bytes, VkDeviceSize offset = 0) const;
+  // The same through `staging`, kept by the caller between reads (replaced when it is not a
+  // large enough Readback buffer): allocating pinned host memory per frame costs more than the
+  // copy.
+  void read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offset = 0) const;
 
   // A new fd for the memory (the caller owns it); Exportable buffers only.
   int export_fd() const;

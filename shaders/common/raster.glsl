@@ -18,6 +18,11 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Sp
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars { float v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
+  uint count[kScreenBins];   // particles per bin
+  uint cursor[kScreenBins];  // next free slot of each bin in Order (from bin_scan.comp)
+};
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
   uint count;
   uint index[];
@@ -124,7 +129,7 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
   // Early depth test before shading: keys only decrease, so a stale read costs at most an
   // unneeded atomic, never a wrong pixel.
   if (depth > row.k[pixel]) return;
-  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : index;
+  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : p.first_index + index;
   uint payload;
   if (p.payload == kPayloadId) {
     payload = global;

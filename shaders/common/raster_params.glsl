@@ -17,6 +17,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t large_tiles;  // LargeTiles: (particle, first tile) items for the large-footprint pass
   uint64_t large_list;   // LargeList: whole particles for the large pass when large_tiles is full
   uint64_t counters;     // RasterCounters
+  uint64_t order;        // uint particle index per thread of pass 1 (screen-binned order), or 0
+  uint64_t bins;         // ScreenBins of the binning passes, or 0
   vec3 origin;           // subtracted from positions first (zero when the host rebased them)
   float tan_x;           // half-width of the image plane at distance 1
   vec3 right;            // camera basis in the particles' frame
@@ -37,6 +39,11 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   float splat_below;         // fast quality: spheres of a smaller projected radius (pixels)
                              // become one-pixel splats; 0 renders every sphere exactly
   float pixels_per_tan;      // height / (2 tan_y): projected size in pixels at distance 1
+  uint bin_width;            // pixels across one screen bin (kScreenBinsX across the image)
+  uint bin_height;
+  uint first_index;  // the particle index of this chunk's first sphere (its ID when
+                     // `ids` is 0): buffers of more particles than one allocation holds
+                     // are rendered chunk by chunk
 };
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
@@ -58,6 +65,12 @@ const uint kTileSide = 16u;
 const uint kTilesPerItem = 16u;
 
 const uint kCounterSlots = 64u;
+
+// Screen-binned order (screen_bins.glsl): kScreenBinsX x kScreenBinsX bins over the image,
+// kBinnedPerThread particles per thread of its 256-thread workgroups.
+const uint kScreenBinsX = 32u;
+const uint kScreenBins = kScreenBinsX * kScreenBinsX;
+const uint kBinnedPerThread = 16u;
 
 const uint kPayloadColor = 0u;
 const uint kPayloadId = 1u;

@@ -4,6 +4,7 @@
 // differs by < 1e-5 relative.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -28,6 +29,16 @@ Frame check_scene(const Scene& s, RasterOptions options = {}) {
   Frame frame = ComputeRasterizer(context(), options).render(s.particles, s.request);
   test::expect_matches_reference(s.name, frame, s.particles, s.request);
   return frame;
+}
+
+// Two renders of one scene that must agree bit for bit: images, IDs and counters.
+void expect_same_frame(const Frame& a, const Frame& b) {
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_EQ(a.counts.skipped, b.counts.skipped);
+  EXPECT_EQ(a.counts.culled, b.counts.culled);
+  EXPECT_EQ(a.counts.large, b.counts.large);
 }
 
 class ComputeRasterizerTest : public ValidatedTest {};
@@ -96,6 +107,106 @@ TEST_F(ComputeRasterizerTest, MortonOrderGivesTheSameImage) {
     EXPECT_EQ(a.rgba, b.rgba);
     EXPECT_EQ(a.depth, b.depth);
   }
+}
+
+// Screen-binned order changes only the order in which pass 1 reads the particles: same keys,
+// same counters. The scene has particles the bins must still route to the passes that skip or
+// cull them (invalid, behind the eye), big spheres for the large pass, and a count that leaves
+// the last binning workgroup partly empty.
+TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
+  Particles p = random_particles(10007, 5);
+  p.spheres[3].x = std::nan("");
+  p.spheres[4].radius = -1;
+  p.spheres[5] = {0.5, -2.0, 0.5, 0.01};  // behind the eye of the close camera below
+  p.spheres[6] = {0.4, 0.6, 0.5, 0.2};    // a footprint for the large pass
+  FrameRequest r = full_request(p, 133, 71, View::Iso);
+  r.want_depth = r.want_ids = true;
+  for (bool close : {false, true}) {
+    if (close) {
+      r.camera.eye = {0.5, -0.3, 0.5};
+      r.camera.target = {0.5, 0.5, 0.5};
+      r.camera.fov_y_deg = 70;
+    }
+    for (ColorBy by : {ColorBy::Scalar, ColorBy::Id}) {
+      r.style.color_by = by;
+      RasterOptions off_options{.screen_bins = ScreenBins::Off, .large_threshold = 16};
+      RasterOptions on_options{.screen_bins = ScreenBins::On, .large_threshold = 16};
+      Frame off = ComputeRasterizer(context(), off_options).render(p, r);
+      Frame on = ComputeRasterizer(context(), on_options).render(p, r);
+      EXPECT_FALSE(off.screen_binned);
+      EXPECT_TRUE(on.screen_binned);
+      expect_same_frame(on, off);
+      EXPECT_EQ(on.counts.skipped, 2u);
+      EXPECT_GT(on.counts.large, 0u);
+    }
+  }
+  // Auto bins once the key image exceeds kAutoBinnedKeyBytes, and binned frames still match
+  // the reference.
+  Particles few = random_particles(300, 8);
+  FrameRequest small = full_request(few, 64, 48, View::Iso);
+  FrameRequest big = full_request(few, 2049, 2048, View::Iso);
+  ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(few, small).screen_binned);
+  EXPECT_TRUE(ComputeRasterizer(context()).render(few, big).screen_binned);
+  Scene s{"screen_binned", p, full_request(p, 97, 61, View::Front)};
+  EXPECT_TRUE(check_scene(s, {.screen_bins = ScreenBins::On}).screen_binned);
+}
+
+// More particles than one buffer holds go up in chunks rendered in turn into the same keys:
+// same image, IDs and counters as one buffer, on both renderers, with and without screen bins
+// and global IDs, and again after a smaller upload reuses the buffers.
+TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
+  Particles p = random_particles(10007, 9);
+  p.spheres[3].radius = std::nan("");
+  p.spheres[6] = {0.4, 0.6, 0.5, 0.2};  // a footprint for the large pass
+  FrameRequest r = full_request(p, 120, 90, View::Iso);
+  r.want_depth = r.want_ids = true;
+  for (bool global_ids : {false, true}) {
+    if (global_ids)
+      for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 1);
+    for (Renderer renderer : {Renderer::Compute, Renderer::Graphics}) {
+      for (ScreenBins bins : {ScreenBins::Off, ScreenBins::On}) {
+        if (renderer == Renderer::Graphics && bins == ScreenBins::On) continue;
+        RasterOptions whole{.renderer = renderer, .screen_bins = bins, .large_threshold = 16};
+        RasterOptions chunked = whole;
+        chunked.chunk_particles = 1000;
+        ComputeRasterizer chunked_rasterizer(context(), chunked);
+        for (uint64_t n : {p.size(), uint64_t{2500}}) {
+          Particles q = p;
+          q.spheres.resize(n);
+          q.scalar.resize(n);
+          if (global_ids) q.global_index.resize(n);
+          Frame a = ComputeRasterizer(context(), whole).render(q, r);
+          Frame b = chunked_rasterizer.render(q, r);
+          SCOPED_TRACE(testing::Message() << "n " << n << " global ids " << global_ids);
+          expect_same_frame(a, b);
+          EXPECT_EQ(b.counts.skipped, 1u);
+        }
+      }
+    }
+  }
+  EXPECT_NE(std::count(p.global_index.begin(), p.global_index.end(), 30001u), 0);
+}
+
+// A particle count the device memory cannot hold is refused up front, with what it needs.
+TEST(ParticleMemory, RefusalSaysHowMuchIsNeeded) {
+  vk::DeviceInfo info;
+  info.name = "small card";
+  info.device_local_heap_bytes = 1000000;
+  Particles p = random_particles(100000, 1);
+  p.source = "random:100000";
+  try {
+    check_particle_memory(info, p, true, 50000);
+    FAIL() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("random:100000: 100000 particles need 2400000 bytes"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("small card has 1000000 bytes"), std::string::npos)
+        << e.what();
+  }
+  info.device_local_heap_bytes = 2400000;
+  EXPECT_NO_THROW(check_particle_memory(info, p, true, 50000));
 }
 
 TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {

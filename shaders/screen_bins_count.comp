@@ -1,0 +1,13 @@
+#version 460
+// Screen-binned order, step 1: tally the particles of each screen bin (common/screen_bins.glsl).
+#extension GL_GOOGLE_include_directive : require
+
+#include "common/screen_bins.glsl"
+
+void main() {
+  uint first, bins[kBinnedPerThread], ranks[kBinnedPerThread];
+  tally_bins(first, bins, ranks);
+  ScreenBins totals = ScreenBins(pc.params.bins);
+  for (uint b = gl_LocalInvocationID.x; b < kScreenBins; b += 256u)
+    if (local_count[b] != 0u) atomicAdd(totals.count[b], local_count[b]);
+}
