@@ -49,8 +49,9 @@ find_package(CLI11 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
-add_library(vkinsitu_util STATIC util/parse.cpp)
+add_library(vkinsitu_util STATIC util/parse.cpp util/background_job.cpp)
 target_include_directories(vkinsitu_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vkinsitu_util PUBLIC Threads::Threads)
 
 add_subdirectory(shaders)
 add_subdirectory(io)

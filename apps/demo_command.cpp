@@ -55,14 +55,16 @@ void make_out_dir(DemoRanks& ranks, const std::string& dir) {
 // Folds every rank's measurements into the slowest rank's.
 void take_maximum(DemoRanks& ranks, DemoReport& r) {
   VisTotals& v = r.vis;
-  std::vector<double> values = {r.wall_ms,    r.simulation_ms,  v.snapshot_ms,
-                                v.prepare_ms, v.render_ms,      v.composite_ms,
-                                v.write_ms,   v.visualize_ms,   v.waited_ms,
-                                v.bytes_sent, v.bytes_received, v.validation_messages};
+  std::vector<double> values = {r.wall_ms,       r.simulation_ms,  v.snapshot_ms,
+                                v.prepare_ms,    v.render_ms,      v.composite_ms,
+                                v.write_ms,      v.visualize_ms,   v.waited_ms,
+                                v.bytes_sent,    v.bytes_received, v.validation_messages,
+                                v.first_frame_ms};
   ranks.max(values);
-  double* fields[] = {&r.wall_ms,   &r.simulation_ms, &v.snapshot_ms,    &v.prepare_ms,
-                      &v.render_ms, &v.composite_ms,  &v.write_ms,       &v.visualize_ms,
-                      &v.waited_ms, &v.bytes_sent,    &v.bytes_received, &v.validation_messages};
+  double* fields[] = {&r.wall_ms,       &r.simulation_ms, &v.snapshot_ms,    &v.prepare_ms,
+                      &v.render_ms,     &v.composite_ms,  &v.write_ms,       &v.visualize_ms,
+                      &v.waited_ms,     &v.bytes_sent,    &v.bytes_received, &v.validation_messages,
+                      &v.first_frame_ms};
   for (size_t i = 0; i < values.size(); ++i) *fields[i] = values[i];
 }
 
@@ -113,6 +115,7 @@ int run_demo(const DemoFlags& flags) {
 #endif
       run_cpu_bed(plan, *ranks, visualizer, progress, report.simulation_ms);
     visualizer.finish();
+    context.finalize();  // collective; the last frame's file is complete once it returns
     report.wall_ms = ms_since(start);
     progress.finish(plan.steps / plan.every + 1);
     report.vis = visualizer.totals();
@@ -124,7 +127,6 @@ int run_demo(const DemoFlags& flags) {
       report.video =
           plan.video ? encode_video(visualizer.frames(), plan.out_dir) : "skipped (--no-video)";
   }
-  context.finalize();
   if (ranks->rank() != 0) return 0;
   if (plan.json)
     std::cout << demo_json(report).dump(2) << "\n";
@@ -167,6 +169,10 @@ Run add_demo_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--async", f->async,
                 "Render from a snapshot on a second thread while the simulation steps on");
+  cmd->add_option("--write", f->write,
+                  "background: encode PNGs on a writer thread while the DEM steps on; sync: in "
+                  "the visualize call")
+      ->capture_default_str();
   cmd->add_flag("--no-video", f->no_video, "Do not encode demo.mp4 even if ffmpeg is present");
   cmd->add_flag("--json", f->json, "Print the measurements as one JSON object");
   return [f]() { return run_demo(*f); };

@@ -134,6 +134,8 @@ void set_output(const DemoFlags& f, vki_config& vis) {
   VKI_REQUIRE(pattern.size() < sizeof vis.output, UsageError,
               "--out " << f.out << ": path longer than " << sizeof vis.output - 20 << " bytes");
   std::strcpy(vis.output, pattern.c_str());
+  vis.write_in_background =
+      choose(f.write, std::array<const char*, 2>{"sync", "background"}, "--write");
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ struct DemoFlags {
   std::string particles, steps, every, size, threads;
   std::string out = "out", device = "auto", backend;  // backend empty: auto
   std::string camera, view, shading = "phong", scalar_range, strategy = "auto", codec = "exact";
-  std::string pipeline = "auto";
+  std::string pipeline = "auto", write = "background";
   bool async = false, json = false, no_video = false;
 };
 

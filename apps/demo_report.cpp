@@ -12,6 +12,10 @@ double share(double part, double whole) { return whole > 0 ? part / whole : 0; }
 
 double visible_vis_ms(const DemoReport& r) { return r.vis.snapshot_ms + r.vis.waited_ms; }
 
+double steady_vis_ms(const DemoReport& r) {
+  return std::max(0.0, visible_vis_ms(r) - r.vis.first_frame_ms);
+}
+
 double hidden_vis_ms(const DemoReport& r) {
   return std::max(0.0, r.vis.visualize_ms - r.vis.waited_ms);
 }
@@ -34,6 +38,7 @@ void print_demo_table(const DemoReport& r) {
   };
   row("simulation (DEM steps)", r.simulation_ms, false);
   row("visualization, main thread", visible_vis_ms(r), true);
+  row("  first frame (setup included)", v.first_frame_ms, false);
   row("  snapshot (speeds, copies)", v.snapshot_ms, true);
   row(p.async ? "  waiting for the renderer" : "  vki_visualize", v.waited_ms, true);
   row("vki_visualize, whole", v.visualize_ms, true);
@@ -47,6 +52,9 @@ void print_demo_table(const DemoReport& r) {
       "of the simulation)\n",
       static_cast<unsigned long long>(v.frames), p.steps / std::max(1e-9, r.wall_ms / 1000),
       100 * share(visible_vis_ms(r), r.wall_ms), 100 * share(visible_vis_ms(r), r.simulation_ms));
+  std::printf("  after the first frame: %.2f ms per frame, %.1f%% on top of the simulation\n",
+              steady_vis_ms(r) / std::max<double>(1, static_cast<double>(v.frames) - 1),
+              100 * share(steady_vis_ms(r), r.simulation_ms));
   if (p.async)
     std::printf(
         "  asynchronous: %.3f s of %.3f s of visualization hidden behind the simulation "
@@ -82,9 +90,12 @@ nlohmann::json demo_json(const DemoReport& r) {
         {"render", v.render_ms},
         {"composite", v.composite_ms},
         {"write", v.write_ms},
-        {"hidden", hidden_vis_ms(r)}}},
+        {"hidden", hidden_vis_ms(r)},
+        {"first_frame", v.first_frame_ms},
+        {"steady_visualization", steady_vis_ms(r)}}},
       {"vis_share_of_total", share(visible_vis_ms(r), r.wall_ms)},
       {"vis_overhead_vs_simulation", share(visible_vis_ms(r), r.simulation_ms)},
+      {"steady_overhead_vs_simulation", share(steady_vis_ms(r), r.simulation_ms)},
       {"hidden_share", share(hidden_vis_ms(r), v.visualize_ms)},
       {"bytes", {{"sent", v.bytes_sent}, {"received", v.bytes_received}}},
   };

@@ -21,6 +21,8 @@ struct DemoReport {
 
 // The main thread's cost of visualization: the snapshot plus the time it waited for frames.
 double visible_vis_ms(const DemoReport& r);
+// The same after the first frame (whose setup a long run pays once).
+double steady_vis_ms(const DemoReport& r);
 // visualize time the simulation did not wait for (0 when synchronous).
 double hidden_vis_ms(const DemoReport& r);
 

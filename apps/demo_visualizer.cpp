@@ -13,17 +13,7 @@ vki_array doubles(const double* data) { return {data, VKI_FLOAT64, 0}; }
 }  // namespace
 
 DemoVisualizer::DemoVisualizer(vkinsitu::Context& context, bool async) : context_(context) {
-  if (async) thread_ = std::thread([this] { render_loop(); });
-}
-
-DemoVisualizer::~DemoVisualizer() {
-  if (!thread_.joinable()) return;
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  changed_.notify_all();
-  thread_.join();
+  if (async) worker_.emplace();
 }
 
 void DemoVisualizer::capture(const dem::Simulation& simulation, bool copy) {
@@ -54,7 +44,12 @@ void DemoVisualizer::render(int64_t step) {
   account(context_.visualize(step));
 }
 
+void DemoVisualizer::begin_frame() {
+  if (begun_++ == 1) totals_.first_frame_ms = totals_.snapshot_ms + totals_.waited_ms;
+}
+
 void DemoVisualizer::visualize_written(int64_t step, double write_ms) {
+  begin_frame();
   totals_.snapshot_ms += write_ms;
   const Clock::time_point start = Clock::now();
   account(context_.visualize(step));
@@ -74,7 +69,8 @@ void DemoVisualizer::account(const vki_frame_stats& stats) {
 }
 
 void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) {
-  if (!thread_.joinable()) {
+  if (!worker_) {
+    begin_frame();
     Clock::time_point start = Clock::now();
     capture(simulation, false);
     totals_.snapshot_ms += ms_since(start);
@@ -84,45 +80,28 @@ void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) 
     return;
   }
   wait_idle();  // the render thread reads the snapshot until then
+  begin_frame();
   const Clock::time_point start = Clock::now();
   capture(simulation, true);
-  std::lock_guard lock(mutex_);
   totals_.snapshot_ms += ms_since(start);
-  job_ = step;
-  busy_ = true;
-  changed_.notify_all();
+  // totals_ and frames_ are the render thread's until the next wait_idle.
+  worker_->post([this, step] { render(step); });
 }
 
 void DemoVisualizer::finish() {
-  if (thread_.joinable()) wait_idle();
+  if (worker_) wait_idle();
+  if (begun_ == 1) begin_frame();  // one frame in all: it was the first
 }
 
 void DemoVisualizer::wait_idle() {
   const Clock::time_point start = Clock::now();
-  std::unique_lock lock(mutex_);
-  changed_.wait(lock, [this] { return !busy_; });
-  totals_.waited_ms += ms_since(start);
-  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-}
-
-void DemoVisualizer::render_loop() {
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    changed_.wait(lock, [this] { return stop_ || job_; });
-    if (stop_) return;
-    const int64_t step = *std::exchange(job_, std::nullopt);
-    lock.unlock();
-    std::exception_ptr error;
-    try {  // totals_ and frames_ are this thread's while busy_
-      render(step);
-    } catch (...) {
-      error = std::current_exception();
-    }
-    lock.lock();
-    error_ = error;
-    busy_ = false;
-    changed_.notify_all();
+  try {
+    worker_->wait();
+  } catch (...) {
+    totals_.waited_ms += ms_since(start);
+    throw;
   }
+  totals_.waited_ms += ms_since(start);
 }
 
 }  // namespace vki::apps

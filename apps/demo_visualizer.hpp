@@ -5,16 +5,13 @@
 // same way: hidden time = (sum of visualize times) - (time the main thread waited for them).
 #pragma once
 
-#include <condition_variable>
 #include <cstdint>
-#include <exception>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "dem/simulation.hpp"
+#include "util/background_job.hpp"
 #include "vkinsitu/vkinsitu.hpp"
 
 namespace vki::apps {
@@ -26,13 +23,15 @@ struct VisTotals {
   double prepare_ms = 0, render_ms = 0, composite_ms = 0, write_ms = 0;  // vki_frame_stats
   double visualize_ms = 0;  // vki_visualize calls, whole
   double waited_ms = 0;     // main thread blocked on them (all of visualize_ms when synchronous)
+  // The main thread's visualization time up to the second frame: the first frame, which also
+  // sets up (pipelines, buffers, imports) and so is reported apart from the steady state.
+  double first_frame_ms = 0;
   double bytes_sent = 0, bytes_received = 0, validation_messages = 0;
 };
 
 class DemoVisualizer {
  public:
   DemoVisualizer(vkinsitu::Context& context, bool async);
-  ~DemoVisualizer();
   DemoVisualizer(const DemoVisualizer&) = delete;
   DemoVisualizer& operator=(const DemoVisualizer&) = delete;
 
@@ -57,22 +56,16 @@ class DemoVisualizer {
   void render(int64_t step);  // attach the snapshot's arrays, visualize, account
   void account(const vki_frame_stats& stats);
   void wait_idle();    // main thread, async
-  void render_loop();  // the render thread
+  void begin_frame();  // main thread, before a frame's snapshot: notes where the first one ended
 
   vkinsitu::Context& context_;
   Snapshot snapshot_;
   vki_particle_arrays arrays_{};
   VisTotals totals_;
   std::vector<std::string> frames_;
+  uint64_t begun_ = 0;  // frames begun on the main thread
 
-  // Async only. The mutex guards the job, the flags, the error and totals_ / frames_ while the
-  // render thread runs.
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::optional<int64_t> job_;
-  bool busy_ = false, stop_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;
+  std::optional<BackgroundJob> worker_;  // the render thread, async only
 };
 
 }  // namespace vki::apps

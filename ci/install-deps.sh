@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools
-  libglm-dev libpng-dev libcli11-dev nlohmann-json3-dev
+  libglm-dev libpng-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev
   python3 python3-matplotlib

@@ -150,7 +150,9 @@ vki_status vki_finalize(vki_context* context) {
     std::lock_guard lock(registry.mutex());
     Target target = collective_target(context, "vki_finalize");
     target.session.agree_finalize(target.problem ? &*target.problem : nullptr);
+    const std::optional<ApiError> write_error = target.session.finish_writes();
     registry.remove();
+    if (write_error) throw *write_error;
   });
 }
 

@@ -104,6 +104,7 @@ Settings check_config(const vki_config& c) {
   s.device.device = text_field("device", c.device, sizeof c.device);
   VKI_CONFIG_REQUIRE(!s.device.device.empty(), "'device' must not be empty (use \"auto\")");
   s.device.validation = c.validation != 0;
+  s.write_in_background = c.write_in_background != 0;
   return s;
 }
 

@@ -39,6 +39,7 @@ struct Settings {
   composite::SortLastOptions sort_last;
   OutputPattern output;
   uint32_t every = 1;
+  bool write_in_background = false;
   vk::ContextOptions device;
 };
 

@@ -39,6 +39,11 @@ uint32_t positive_integer(const std::string& key, const json& v) {
   return static_cast<uint32_t>(v.get<int64_t>());
 }
 
+int flag(const std::string& key, const json& v) {
+  if (!v.is_boolean()) bad(key, "must be true or false");
+  return v.get<bool>() ? 1 : 0;
+}
+
 void triple(const std::string& key, const json& v, double (&out)[3]) {
   if (!v.is_array() || v.size() != 3) bad(key, "must be [x, y, z]");
   for (size_t i = 0; i < 3; ++i) out[i] = number(key, v[i]);
@@ -126,10 +131,10 @@ const std::map<std::string, Reader>& readers() {
       {"output", [](const json& v, vki_config& c) { text("output", v, c.output); }},
       {"every", [](const json& v, vki_config& c) { c.every = positive_integer("every", v); }},
       {"device", [](const json& v, vki_config& c) { text("device", v, c.device); }},
-      {"validation",
+      {"validation", [](const json& v, vki_config& c) { c.validation = flag("validation", v); }},
+      {"write_in_background",
        [](const json& v, vki_config& c) {
-         if (!v.is_boolean()) bad("validation", "must be true or false");
-         c.validation = v.get<bool>() ? 1 : 0;
+         c.write_in_background = flag("write_in_background", v);
        }},
   };
   return table;
@@ -204,6 +209,7 @@ std::string describe_config(const vki_config& c) {
       {"every", c.every},
       {"device", c.device},
       {"validation", c.validation != 0},
+      {"write_in_background", c.write_in_background != 0},
   };
   j["scalar_range"] =
       c.fixed_scalar_range ? json::array({c.scalar_range[0], c.scalar_range[1]}) : json("auto");

@@ -26,6 +26,11 @@ void agree_same(composite::Transport& t, const std::string& call, const std::str
   }
 }
 
+void write_png(const std::string& path, const std::vector<uint32_t>& rgba, uint32_t width,
+               uint32_t height) {
+  write_png_rgba8(path, reinterpret_cast<const uint8_t*>(rgba.data()), width, height);
+}
+
 void copy_text(char (&field)[VKI_PATH_MAX], const std::string& text) {
   std::strncpy(field, text.c_str(), VKI_PATH_MAX - 1);
   field[VKI_PATH_MAX - 1] = '\0';
@@ -49,6 +54,7 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
   agree_same(t, "vki_initialize", "the configuration", describe_config(shared));
   agreed_step(t, "vki_initialize: opening the Vulkan device", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE,
               [&] {
+                if (settings_.write_in_background) writer_.emplace();
                 context_ = std::make_unique<vk::Context>(settings_.device);
                 rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
                 const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
@@ -243,9 +249,11 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   const std::string path = writes ? settings_.output.path(step) : "";
   agreed_step(t, "vki_visualize: writing the image", VKI_ERROR_IO, VKI_ERROR_IO, [&] {
-    if (writes)
-      write_png_rgba8(path, reinterpret_cast<const uint8_t*>(out.frame.rgba.data()),
-                      out.frame.width, out.frame.height);
+    if (writer_) writer_->wait();  // the previous frame's file: complete, or its failure now
+    if (!writes) return;
+    if (!writer_) return write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
+    writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
+                   h = out.frame.height] { write_png(path, rgba, w, h); });
   });
   stats.write_ms = writes ? ms_since(write_start) : 0;
   copy_text(stats.output, path);
@@ -261,6 +269,18 @@ void Session::agree_finalize(const ApiError* call_error) {
   agreed_step(*transport_, "vki_finalize", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL, [&] {
     if (call_error) throw *call_error;
   });
+}
+
+std::optional<ApiError> Session::finish_writes() {
+  try {
+    agreed_step(*transport_, "vki_finalize: writing the last image", VKI_ERROR_IO, VKI_ERROR_IO,
+                [&] {
+                  if (writer_) writer_->wait();
+                });
+  } catch (const ApiError& e) {
+    return e;
+  }
+  return std::nullopt;
 }
 
 }  // namespace vki::insitu

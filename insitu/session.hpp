@@ -12,6 +12,7 @@
 #include "insitu/config.hpp"
 #include "insitu/particle_input.hpp"
 #include "render/compute_rasterizer.hpp"
+#include "util/background_job.hpp"
 #include "vk/context.hpp"
 
 namespace vki::insitu {
@@ -38,6 +39,9 @@ class Session {
 
   // Collective agreement that every rank finalizes; throws ApiError if any cannot.
   void agree_finalize(const ApiError* call_error);
+  // Collective, after agree_finalize: waits for the last background write. Its failure is
+  // returned, not thrown, so that vki_finalize releases the context either way.
+  std::optional<ApiError> finish_writes();
 
  private:
   void render_frame(int64_t step, vki_frame_stats& stats);
@@ -54,8 +58,9 @@ class Session {
   // shared_ptr: the type is complete only in CUDA builds.
   std::shared_ptr<CudaParticles> cuda_;
   bool cuda_copy_in_ = false;
-  std::string attach_error_;  // why nothing is attached, after a failed attach
-  Particles particles_;       // reused between frames
+  std::optional<BackgroundJob> writer_;  // write_in_background: encodes the root's PNGs
+  std::string attach_error_;             // why nothing is attached, after a failed attach
+  Particles particles_;                  // reused between frames
 };
 
 }  // namespace vki::insitu

@@ -7,8 +7,9 @@ add_library(vkinsitu_io STATIC
   npy.cpp
   particle_rows.cpp
   particle_source.cpp
+  png_encoder.cpp
   png_writer.cpp
   spatial_order.cpp
   text_fields.cpp
 )
-target_link_libraries(vkinsitu_io PUBLIC vkinsitu_util PRIVATE PNG::PNG)
+target_link_libraries(vkinsitu_io PUBLIC vkinsitu_util PRIVATE PNG::PNG ZLIB::ZLIB)

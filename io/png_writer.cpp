@@ -1,14 +1,16 @@
-// PNG writing and reading with libpng's "simplified" png_image API. That API does its setjmp and
-// longjmp inside libpng and reports failure by return value, so no longjmp ever crosses a C++
-// frame here, and there is nothing for a setjmp to make unsafe.
+// PNG writing through our band-parallel encoder (io/png_encoder.hpp) and reading with libpng's
+// "simplified" png_image API. That API does its setjmp and longjmp inside libpng and reports
+// failure by return value, so no longjmp ever crosses a C++ frame here.
 #include "io/png_writer.hpp"
 
 #include <png.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <limits>
 
 #include "io/atomic_file.hpp"
+#include "io/png_encoder.hpp"
 #include "util/error.hpp"
 
 namespace vki {
@@ -22,23 +24,15 @@ void write_png_rgba8(const std::string& path, const std::uint8_t* rgba, std::uin
 
 void write_png_rgba8(StagedFiles& files, const std::string& path, const std::uint8_t* rgba,
                      std::uint32_t width, std::uint32_t height) {
-  VKI_REQUIRE(width > 0 && height > 0, UsageError,
-              path << ": cannot write an empty " << width << "x" << height << " PNG");
-  // libpng takes the row stride as a png_int_32.
-  VKI_REQUIRE(width <= std::numeric_limits<png_int_32>::max() / 4, UsageError,
-              path << ": a PNG " << width << " pixels wide is too wide to write");
+  std::vector<std::uint8_t> png;
+  try {
+    png = encode_png_rgba8(rgba, width, height);
+  } catch (const UsageError& e) {
+    throw UsageError(path + ": " + e.what());
+  }
   files.stage(path, [&](std::FILE* file) {
-    png_image image;
-    std::memset(&image, 0, sizeof image);
-    image.version = PNG_IMAGE_VERSION;
-    image.width = width;
-    image.height = height;
-    image.format = PNG_FORMAT_RGBA;
-    const auto stride = static_cast<png_int_32>(width * 4);
-    const bool ok = png_image_write_to_stdio(&image, file, 0, rgba, stride, nullptr) != 0;
-    const std::string message = image.message;
-    png_image_free(&image);
-    VKI_REQUIRE(ok, Error, path << ": cannot write PNG: " << message);
+    VKI_REQUIRE(std::fwrite(png.data(), 1, png.size(), file) == png.size(), Error,
+                path << ": cannot write PNG: " << std::strerror(errno));
   });
 }
 

@@ -105,11 +105,15 @@ typedef struct vki_config {
   uint32_t every;  /* vki_visualize renders when step % every == 0; at least 1 */
   char device[64]; /* "auto", "gpu", "cpu" or a device index (see `vkinsitu info`) */
   int validation;  /* nonzero: Khronos validation layer on (also VKINSITU_VALIDATION=1) */
+  /* nonzero: rank 0 encodes each PNG on a writer thread while the simulation goes on; a file is
+   * complete once the next vki_visualize that writes returns, or vki_finalize, which also report
+   * its failure. Zero: the file is complete when vki_visualize returns. */
+  int write_in_background;
 } vki_config;
 
 /* The defaults: 1024x1024, iso view, fov 40, phong, auto colour (230,150,60) on (26,26,26),
  * auto strategy, exact codec, auto pipeline, output "frame_{step:06}.png", every 1, device
- * "auto", validation off. */
+ * "auto", validation off, writes in the calling thread. */
 VKI_API vki_config vki_config_default(void);
 
 /* Loads a JSON config file over the defaults (docs/api.md lists the keys). Unknown keys and
@@ -176,8 +180,8 @@ typedef struct vki_frame_stats {
   int ranks;
   /* milliseconds: this rank's render (GPU timestamps where available), composite, gather of
    * particles into the upload (conversion; for VKI_MEMORY_CUDA the copy-in kernel and the GPU
-   * bounds reduction, not the wait for the simulation's GPU work), write (root only), and the
-   * whole call */
+   * bounds reduction, not the wait for the simulation's GPU work), write (root only; with
+   * write_in_background, the wait for the previous file and the hand-over), and the whole call */
   double prepare_ms, render_ms, composite_ms, write_ms, total_ms;
   uint64_t bytes_sent, bytes_received; /* this rank, compositing */
   /* summed over every rank: input, skipped (non-finite or bad radius), in view */

@@ -2,6 +2,8 @@
 # the examples in the tree and under mpirun, and the installed package used out of tree.
 vkinsitu_vulkan_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE vkinsitu_insitu)
+vkinsitu_vulkan_test(test_background_write test_background_write.cpp)
+target_link_libraries(test_background_write PRIVATE vkinsitu_insitu)
 
 set(_env VKINSITU_VALIDATION=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
 if(VKINSITU_SANITIZE)

@@ -315,7 +315,7 @@ TEST(CApiConfigFile, LoadsEveryKey) {
     "fov": 30, "shading": "lambert", "color_by": "id", "color": [1, 2, 3],
     "background": [4, 5, 6], "scalar_range": [0, 2], "strategy": "binary-swap",
     "codec": "sparse", "pipeline": "gcc", "output": "f_{step:05}.png", "every": 7,
-    "device": "cpu", "validation": true})");
+    "device": "cpu", "validation": true, "write_in_background": true})");
   vki_config c = vki_config_default();
   ASSERT_EQ(vki_config_load(path.c_str(), &c), VKI_OK) << vki_last_error();
   EXPECT_EQ(c.width, 320u);
@@ -337,6 +337,7 @@ TEST(CApiConfigFile, LoadsEveryKey) {
   EXPECT_EQ(c.every, 7u);
   EXPECT_STREQ(c.device, "cpu");
   EXPECT_EQ(c.validation, 1);
+  EXPECT_EQ(c.write_in_background, 1);
 }
 
 TEST(CApiConfigFile, ErrorsNameTheFileAndKey) {
@@ -359,6 +360,7 @@ TEST(CApiConfigFile, ErrorsNameTheFileAndKey) {
       {R"({"view": "top", "camera": {"eye": [1,1,1], "target": [0,0,0]}})",
        VKI_ERROR_INVALID_ARGUMENT, "alternatives"},
       {R"({"validation": 1})", VKI_ERROR_INVALID_ARGUMENT, "'validation'"},
+      {R"({"write_in_background": "yes"})", VKI_ERROR_INVALID_ARGUMENT, "'write_in_background'"},
       {R"({"output": "a_{frame}.png"})", VKI_ERROR_INVALID_ARGUMENT, "'output'"},
       {R"({"pipeline": "ggg"})", VKI_ERROR_UNSUPPORTED, "'pipeline'"},
       {R"({"every": )", VKI_ERROR_INVALID_ARGUMENT, "not valid JSON"},

@@ -2,6 +2,7 @@
 // writes of any kind leave neither a partial output nor a temporary file behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/png_encoder.hpp"
 #include "io/png_writer.hpp"
 #include "tests/io/io_test_support.hpp"
 
@@ -44,6 +46,34 @@ TEST_F(AtomicTest, PngRoundTrip) {
   EXPECT_EQ(w, width);
   EXPECT_EQ(h, height);
   EXPECT_EQ(entries(), std::vector<std::string>{"image.png"});
+}
+
+// The band-parallel encoder: libpng decodes exactly what went in, for one band and for many
+// (tall images, and rows wider than a band), with noise and with flat areas.
+TEST_F(AtomicTest, PngBandsRoundTrip) {
+  struct Size {
+    std::uint32_t width, height;
+  };
+  for (Size size : {Size{1, 1}, Size{2, 1}, Size{1023, 767}, Size{700, 1500}, Size{300000, 3}}) {
+    const std::uint64_t stride = std::uint64_t{size.width} * 4;
+    const std::uint64_t rows_per_band = std::max<std::uint64_t>(1, kPngBandBytes / (stride + 1));
+    if (size.height >= 767) {
+      EXPECT_GT(size.height, rows_per_band);  // several bands
+    }
+    std::vector<std::uint8_t> rgba(stride * size.height);
+    std::uint32_t state = 12345;
+    for (std::size_t i = 0; i < rgba.size(); ++i) {
+      state = state * 1664525u + 1013904223u;
+      const bool flat = (i / stride) % 3 == 0;  // every third row a flat background
+      rgba[i] = flat ? 200 : static_cast<std::uint8_t>(state >> 24);
+    }
+    const std::string file = path("bands.png");
+    write_png_rgba8(file, rgba.data(), size.width, size.height);
+    std::uint32_t w = 0, h = 0;
+    EXPECT_EQ(read_png_rgba8(file, w, h), rgba) << size.width << "x" << size.height;
+    EXPECT_EQ(w, size.width);
+    EXPECT_EQ(h, size.height);
+  }
 }
 
 TEST_F(AtomicTest, PngErrors) {

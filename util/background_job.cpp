@@ -1,0 +1,53 @@
+#include "util/background_job.hpp"
+
+#include <utility>
+
+namespace vki {
+
+BackgroundJob::BackgroundJob() : thread_([this] { run(); }) {}
+
+BackgroundJob::~BackgroundJob() {
+  {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return !busy_; });
+    stop_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void BackgroundJob::post(std::function<void()> job) {
+  wait();
+  std::lock_guard lock(mutex_);
+  job_ = std::move(job);
+  busy_ = true;
+  changed_.notify_all();
+}
+
+void BackgroundJob::wait() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void BackgroundJob::run() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stop_ || job_; });
+    if (stop_) return;
+    std::function<void()> job = std::exchange(job_, nullptr);
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      job();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    error_ = error;
+    busy_ = false;
+    changed_.notify_all();
+  }
+}
+
+}  // namespace vki
