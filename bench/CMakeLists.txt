@@ -3,6 +3,9 @@ target_link_libraries(bench_render PRIVATE vkinsitu_render nlohmann_json::nlohma
 add_executable(bench_composite bench_composite.cpp)
 target_link_libraries(bench_composite PRIVATE vkinsitu_sort_last nlohmann_json::nlohmann_json
                                               CLI11::CLI11)
+if(VKINSITU_CUDA)  # --combines cuda
+  target_link_libraries(bench_composite PRIVATE vkinsitu_cuda)
+endif()
 # Measures the renderers against the tests' exact reference ray caster, so it needs the tests.
 if(VKINSITU_TESTS)
   add_executable(bench_accuracy bench_accuracy.cpp)

@@ -1,6 +1,7 @@
 // Compositing benchmark, all on one device with P virtual ranks (local transport):
-//   --mode sweep       strategy x codec x P x resolution x combine backend: median composite ms
-//                      and bytes sent, on key images rendered from a scene split in slabs;
+//   --mode sweep       strategy x codec x P x resolution x combine (cpu, vulkan, and cuda in
+//                      CUDA builds): median composite ms and bytes sent, on key images rendered
+//                      from a scene split in slabs;
 //   --mode throughput  the Vulkan combine pass alone (read 2 keys, write 1 per pixel) against a
 //                      buffer copy measured in the same run (the device's practical bandwidth);
 //   --mode wire        bytes each codec puts on the wire for the sample scene from 8 views.
@@ -19,6 +20,9 @@
 #include "util/exit_status.hpp"
 #include "util/parse.hpp"
 #include "vk/timestamps.hpp"
+#ifdef VKINSITU_HAVE_CUDA
+#include "cuda_interop/cuda_compositor.hpp"
+#endif
 
 namespace {
 
@@ -55,19 +59,55 @@ std::vector<std::vector<uint64_t>> render_ranks(vk::Context& context, const Part
   return images;
 }
 
-void sweep(vk::Context& context, const Particles& all, const std::vector<Extent>& sizes,
-           const std::vector<int>& rank_counts, int repeat) {
-  for (Extent size : sizes) {
+struct Sweep {
+  std::vector<Extent> sizes;
+  std::vector<int> rank_counts;
+  std::vector<Strategy> strategies;
+  std::vector<Codec> codecs;
+  std::vector<std::string> combines;  // cpu | vulkan | cuda
+  int repeat = 5;
+};
+
+// Rank `rank`'s composite of its keys with the combine named `combine`.
+CompositeStats composite_rank(vk::Context& context, Transport& t, const std::string& combine,
+                              const KeyCompositor& cuda, const std::vector<uint64_t>& keys,
+                              vk::Buffer& device_keys, Extent size,
+                              const CompositeOptions& options) {
+  if (combine == "cpu") {
+    CpuKeyImage image(size.width, size.height, keys);
+    t.all_gather("start");  // time the composite, not the set-up
+    return run_composite(t, image, options);
+  }
+  device_keys.upload(std::as_bytes(std::span(keys)));
+  if (combine == "cuda") {
+    t.all_gather("start");
+    return cuda.run(t, device_keys, size.width, size.height, options, false);
+  }
+  VulkanKeyImage image(context, device_keys, size.width, size.height);
+  t.all_gather("start");
+  return run_composite(t, image, options);
+}
+
+void sweep(vk::Context& context, const Particles& all, const Sweep& plan) {
+  KeyCompositor cuda;
+#ifdef VKINSITU_HAVE_CUDA
+  cuda = cuda::cuda_compositor(context);
+#endif
+  for (const std::string& combine : plan.combines)
+    VKI_REQUIRE(combine == "cpu" || combine == "vulkan" || (combine == "cuda" && cuda.run),
+                UsageError,
+                "--combines " << combine << ": expected cpu, vulkan or (in CUDA builds) cuda");
+  const int repeat = plan.repeat;
+  for (Extent size : plan.sizes) {
     FrameRequest request = request_for(all, size, View::Iso);
-    for (int ranks : rank_counts) {
+    for (int ranks : plan.rank_counts) {
       std::vector<std::vector<uint64_t>> images = render_ranks(context, all, request, ranks);
       std::vector<vk::Buffer> device_keys;
       for (int r = 0; r < ranks; ++r)
         device_keys.emplace_back(context, images[r].size() * 8, vk::MemoryIntent::DeviceLocal);
-      for (Strategy strategy :
-           {Strategy::DirectSend, Strategy::BinaryTree, Strategy::BinarySwap, Strategy::RadixK}) {
-        for (Codec codec : {Codec::Exact, Codec::Sparse, Codec::Compact}) {
-          for (CombineBackend backend : {CombineBackend::Cpu, CombineBackend::Vulkan}) {
+      for (Strategy strategy : plan.strategies) {
+        for (Codec codec : plan.codecs) {
+          for (const std::string& combine : plan.combines) {
             std::vector<double> ms;
             uint64_t bytes = 0;
             for (int i = 0; i < repeat; ++i) {
@@ -77,16 +117,8 @@ void sweep(vk::Context& context, const Particles& all, const std::vector<Extent>
                 CompositeOptions options;
                 options.strategy = strategy;
                 options.codec = codec;
-                std::unique_ptr<KeyImage> image;
-                if (backend == CombineBackend::Cpu) {
-                  image = std::make_unique<CpuKeyImage>(size.width, size.height, images[t.rank()]);
-                } else {
-                  device_keys[t.rank()].upload(std::as_bytes(std::span(images[t.rank()])));
-                  image = std::make_unique<VulkanKeyImage>(context, device_keys[t.rank()],
-                                                           size.width, size.height);
-                }
-                t.all_gather("start");  // time the composite, not the set-up
-                CompositeStats stats = run_composite(t, *image, options);
+                CompositeStats stats = composite_rank(context, t, combine, cuda, images[t.rank()],
+                                                      device_keys[t.rank()], size, options);
                 rank_ms[t.rank()] = stats.total_ms;
                 rank_bytes[t.rank()] = stats.bytes_sent();
               });
@@ -99,7 +131,7 @@ void sweep(vk::Context& context, const Particles& all, const std::vector<Extent>
                                   {"ranks", ranks},
                                   {"strategy", strategy_name(strategy)},
                                   {"codec", codec_name(codec)},
-                                  {"combine", combine_backend_name(backend)},
+                                  {"combine", combine},
                                   {"median_ms", median(ms)},
                                   {"max_bytes_sent_per_rank", bytes}};
             std::printf("%s\n", row.dump().c_str());
@@ -190,12 +222,19 @@ int main(int argc, char** argv) {
   std::string mode = "sweep", spec = "random:1000000", device = "auto";
   std::vector<std::string> sizes = {"1024x1024", "2048x1024", "4096x4096", "8192x2048"};
   std::vector<int> rank_counts = {2, 4, 8};
+  std::vector<std::string> strategies = {"direct-send", "binary-tree", "binary-swap", "radix-k"};
+  std::vector<std::string> codecs = {"exact", "sparse", "compact"};
+  std::vector<std::string> combines = {"cpu", "vulkan"};
   int repeat = 5;
   uint64_t pixels = 64ull << 20;
   app.add_option("--mode", mode, "sweep | throughput | wire")->capture_default_str();
   app.add_option("--particles", spec, "Scene for sweep")->capture_default_str();
   app.add_option("--sizes", sizes, "Resolutions for sweep")->capture_default_str();
   app.add_option("--ranks", rank_counts, "Virtual rank counts for sweep")->capture_default_str();
+  app.add_option("--strategies", strategies, "Strategies for sweep")->capture_default_str();
+  app.add_option("--codecs", codecs, "Codecs for sweep")->capture_default_str();
+  app.add_option("--combines", combines, "Combines for sweep: cpu, vulkan, cuda (CUDA builds)")
+      ->capture_default_str();
   app.add_option("--repeat", repeat, "Timed repetitions")->check(CLI::Range(1, 1000));
   app.add_option("--pixels", pixels, "Keys for throughput")->capture_default_str();
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
@@ -207,9 +246,14 @@ int main(int argc, char** argv) {
     } else if (mode == "wire") {
       wire(context, load_particles("sample"), {1024, 1024}, 8);
     } else if (mode == "sweep") {
-      std::vector<Extent> extents;
-      for (const auto& s : sizes) extents.push_back(parse_extent(s, "--sizes"));
-      sweep(context, load_particles(spec), extents, rank_counts, repeat);
+      Sweep plan;
+      plan.rank_counts = rank_counts;
+      plan.combines = combines;
+      plan.repeat = repeat;
+      for (const auto& s : sizes) plan.sizes.push_back(parse_extent(s, "--sizes"));
+      for (const auto& s : strategies) plan.strategies.push_back(parse_strategy(s));
+      for (const auto& c : codecs) plan.codecs.push_back(parse_codec(c));
+      sweep(context, load_particles(spec), plan);
     } else {
       throw UsageError("--mode: expected sweep, throughput or wire, got '" + mode + "'");
     }

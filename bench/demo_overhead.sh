@@ -16,8 +16,8 @@ particles=()
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-echo "| size | K | mode | frames | simulation s | visualization s | per frame ms | overhead vs simulation | share of total | hidden |"
-echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+echo "| size | K | mode | frames | simulation s | visualization s | per frame ms | first frame ms | overhead vs simulation | after the first frame | share of total | hidden |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for size in $sizes; do
   for k in $every; do
     for mode in $modes; do
@@ -30,9 +30,10 @@ import json, sys
 size, k, mode, path = sys.argv[1:]
 r = json.load(open(path))
 ms = r["ms"]
-print("| %s | %s | %s | %d | %.2f | %.2f | %.1f | %.1f%% | %.1f%% | %s |" % (
+print("| %s | %s | %s | %d | %.2f | %.2f | %.1f | %.1f | %.1f%% | %.1f%% | %.1f%% | %s |" % (
     size, k, mode, r["frames"], ms["simulation"] / 1e3, ms["visualization"] / 1e3,
-    ms["visualize"] / max(1, r["frames"]), 100 * r["vis_overhead_vs_simulation"],
+    ms["visualize"] / max(1, r["frames"]), ms["first_frame"],
+    100 * r["vis_overhead_vs_simulation"], 100 * r["steady_overhead_vs_simulation"],
     100 * r["vis_share_of_total"], "%.0f%%" % (100 * r["hidden_share"]) if r["async"] else "-"))
 PY
       rm -rf "$work/frames"

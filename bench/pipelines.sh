@@ -85,10 +85,13 @@ PY
 # The combine alone, on virtual ranks in one process (no transfer cost to speak of).
 [[ $EXTRAS == 0 ]] && exit 0
 if [[ -x $BUILD/bench/bench_composite ]]; then
+  combines=(cpu vulkan)
+  [[ -x $BUILD/tests/gpu/bench_cuda_combine ]] && combines+=(cuda)
   echo
   echo "Combine on $RANKS virtual ranks (local transport, bench_composite --mode sweep):"
-  "$BUILD/bench/bench_composite" --mode sweep --ranks "$RANKS" \
-    --sizes "${SIZES[@]}" --particles "random:$PARTICLES:1" || true
+  "$BUILD/bench/bench_composite" --mode sweep --ranks "$RANKS" --strategies "$STRATEGY" \
+    --codecs exact --combines "${combines[@]}" --sizes "${SIZES[@]}" \
+    --particles "random:$PARTICLES:1" || true
 fi
 if [[ -x $BUILD/tests/gpu/bench_cuda_combine ]]; then
   echo

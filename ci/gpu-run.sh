@@ -2,15 +2,18 @@
 # Everything docs/performance.md reports from a GPU machine, as one runner, from a build made
 # elsewhere (build-gpu/, configured on Debian 12 with CUDA on) and the Vulkan loader and validation
 # layer debs in .gl/ (see README, "Running on a GPU"). Results go to $OUT (or out/).
-#   STAGES="tests render accuracy pipelines demo" bash ci/gpu-run.sh     (default: all of them)
+#   STAGES="tests render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
+#                                                                  (default: all of them)
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
-# compute-sanitizer, CUDA combine bench); render: the renderer table; accuracy: bench_accuracy;
-# pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead (bench/demo_overhead.sh).
+# compute-sanitizer, CUDA combine bench); render: the renderer table; billion: 10^9 particles
+# at 4096x4096; interop: zero copy vs copy-in per frame (bench_zero_copy); accuracy:
+# bench_accuracy; pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead
+# (bench/demo_overhead.sh, 6M particles on the CUDA DEM).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
 mkdir -p "$out"
-stages=" ${STAGES:-tests render accuracy pipelines demo} "
+stages=" ${STAGES:-tests render billion interop accuracy pipelines demo} "
 B=${BUILD:-build-gpu}
 . ci/gpu-env.sh
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
@@ -25,15 +28,30 @@ if [[ $stages == *" tests "* ]]; then
 fi
 if [[ $stages == *" render "* ]]; then
   echo "== renderer table"
-  for args in "random:6000000" "random:6000000 --order morton" \
+  for args in "random:6000000" "random:6000000 --screen-bins on" "random:6000000 --order morton" \
     "random:6000000 --quality fast --splat-below 2" "random:6000000 --renderer graphics" \
     "random:1000000" "random:1000000 --renderer graphics" "random:1000 --size 4096x4096" \
     "random:1000 --size 4096x4096 --large-threshold 1073741824" \
-    "random:1000 --size 4096x4096 --renderer graphics" "random:100000000 --size 4096x4096"; do
+    "random:1000 --size 4096x4096 --renderer graphics" \
+    "random:6000000 --size 4096x4096 --screen-bins off" "random:6000000 --size 4096x4096"; do
     # shellcheck disable=SC2086  # the arguments are split on purpose
     "$B/bench/bench_render" --particles $args --repeat 15 | tee -a "$out/bench.jsonl"
   done
+  for args in "--screen-bins off" "" "--order morton --screen-bins off" "--order morton"; do
+    # shellcheck disable=SC2086
+    "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 5 |
+      tee -a "$out/bench.jsonl"
+  done
   "$B/dem/bench_dem_cuda" | tee -a "$out/dem_cuda.jsonl"
+fi
+if [[ $stages == *" billion "* ]]; then
+  echo "== 10^9 particles"
+  "$B/bench/bench_render" --particles random:1000000000 --size 4096x4096 --repeat 2 2>&1 |
+    tee -a "$out/billion.jsonl"
+fi
+if [[ $stages == *" interop "* ]]; then
+  echo "== zero copy vs copy-in"
+  "$B/tests/gpu/bench_zero_copy" 6000000 1024x1024 30 | tee -a "$out/zero_copy.jsonl"
 fi
 if [[ $stages == *" accuracy "* ]]; then
   echo "== accuracy"
@@ -41,9 +59,14 @@ if [[ $stages == *" accuracy "* ]]; then
 fi
 if [[ $stages == *" pipelines "* ]]; then
   echo "== GGG / GCG / GCC"
-  bash bench/pipelines.sh "$B" | tee "$out/pipelines.md"
+  REPEAT=${REPEAT:-2} bash bench/pipelines.sh "$B" | tee "$out/pipelines.md"
 fi
 if [[ $stages == *" demo "* ]]; then
   echo "== visualization overhead"
-  bash bench/demo_overhead.sh "$B/apps/vkinsitu" | tee "$out/demo_overhead.md"
+  # The CUDA DEM has no --async (it writes the zero-copy buffers in place); PNGs are written in
+  # the background (the demo's default), then once in the visualize call for comparison.
+  PARTICLES=6000000 MODES=sync STEPS=100 bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda |
+    tee "$out/demo_overhead.md"
+  PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh "$B/apps/vkinsitu" \
+    --backend cuda --write sync | tee "$out/demo_overhead_sync_write.md"
 fi

@@ -48,4 +48,8 @@ if(VKINSITU_CUDA)
 
   add_executable(bench_cuda_combine bench_cuda_combine.cpp)
   target_link_libraries(bench_cuda_combine PRIVATE vkinsitu_cuda)
+  # Zero copy versus copy-in per frame through the C API (issue 5's measurement).
+  add_executable(bench_zero_copy bench_zero_copy.cpp)
+  target_link_libraries(bench_zero_copy PRIVATE vkinsitu_insitu vkinsitu_cuda vkinsitu_io)
+  target_include_directories(bench_zero_copy PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
