@@ -58,6 +58,7 @@ void DemoVisualizer::visualize_written(int64_t step, double write_ms) {
 
 void DemoVisualizer::account(const vki_frame_stats& stats) {
   VisTotals& t = totals_;
+  if (t.frames == 0 && stats.rendered) t.first_stats = stats;
   t.frames += stats.rendered ? 1 : 0;
   t.prepare_ms += stats.prepare_ms, t.render_ms += stats.render_ms;
   t.composite_ms += stats.composite_ms, t.write_ms += stats.write_ms;

@@ -26,6 +26,7 @@ struct VisTotals {
   // The main thread's visualization time up to the second frame: the first frame, which also
   // sets up (pipelines, buffers, imports) and so is reported apart from the steady state.
   double first_frame_ms = 0;
+  vki_frame_stats first_stats{};  // the first rendered frame's stages, where its time went
   double bytes_sent = 0, bytes_received = 0, validation_messages = 0;
 };
 

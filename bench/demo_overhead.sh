@@ -41,4 +41,5 @@ PY
   done
 done
 echo
+python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print("last run, first frame stages (ms):", r["ms"]["first_frame_stages"])' "$work/run.json"
 python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print("%d particles, %d steps, %d rank(s), %s" % (r["particles"], r["steps"], r["ranks"], r["device"]))' "$work/run.json"
