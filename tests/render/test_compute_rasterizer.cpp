@@ -153,8 +153,9 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
 }
 
 // More particles than one buffer holds go up in chunks rendered in turn into the same keys:
-// same image, IDs and counters as one buffer, on both renderers, with and without screen bins
-// and global IDs, and again after a smaller upload reuses the buffers.
+// same image, IDs and counters as one buffer, with and without screen bins and global IDs, and
+// again after a smaller upload reuses the buffers. (The graphics renderer's twin of this test
+// is in test_graphics_renderer.cpp, whose lavapipe pipelines need leak checks off.)
 TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   Particles p = random_particles(10007, 9);
   p.spheres[3].radius = std::nan("");
@@ -164,24 +165,21 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   for (bool global_ids : {false, true}) {
     if (global_ids)
       for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 1);
-    for (Renderer renderer : {Renderer::Compute, Renderer::Graphics}) {
-      for (ScreenBins bins : {ScreenBins::Off, ScreenBins::On}) {
-        if (renderer == Renderer::Graphics && bins == ScreenBins::On) continue;
-        RasterOptions whole{.renderer = renderer, .screen_bins = bins, .large_threshold = 16};
-        RasterOptions chunked = whole;
-        chunked.chunk_particles = 1000;
-        ComputeRasterizer chunked_rasterizer(context(), chunked);
-        for (uint64_t n : {p.size(), uint64_t{2500}}) {
-          Particles q = p;
-          q.spheres.resize(n);
-          q.scalar.resize(n);
-          if (global_ids) q.global_index.resize(n);
-          Frame a = ComputeRasterizer(context(), whole).render(q, r);
-          Frame b = chunked_rasterizer.render(q, r);
-          SCOPED_TRACE(testing::Message() << "n " << n << " global ids " << global_ids);
-          expect_same_frame(a, b);
-          EXPECT_EQ(b.counts.skipped, 1u);
-        }
+    for (ScreenBins bins : {ScreenBins::Off, ScreenBins::On}) {
+      RasterOptions whole{.screen_bins = bins, .large_threshold = 16};
+      RasterOptions chunked = whole;
+      chunked.chunk_particles = 1000;
+      ComputeRasterizer chunked_rasterizer(context(), chunked);
+      for (uint64_t n : {p.size(), uint64_t{2500}}) {
+        Particles q = p;
+        q.spheres.resize(n);
+        q.scalar.resize(n);
+        if (global_ids) q.global_index.resize(n);
+        Frame a = ComputeRasterizer(context(), whole).render(q, r);
+        Frame b = chunked_rasterizer.render(q, r);
+        SCOPED_TRACE(testing::Message() << "n " << n << " global ids " << global_ids);
+        expect_same_frame(a, b);
+        EXPECT_EQ(b.counts.skipped, 1u);
       }
     }
   }

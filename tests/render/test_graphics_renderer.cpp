@@ -27,16 +27,20 @@ extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
 namespace vki::test {
 namespace {
 
-Frame render_with(Renderer renderer, const Particles& p, const FrameRequest& r) {
+Frame render_with(Renderer renderer, const Particles& p, const FrameRequest& r,
+                  uint64_t chunk_particles = 0) {
   RasterOptions options;
   options.renderer = renderer;
+  options.chunk_particles = chunk_particles;
   return ComputeRasterizer(context(), options).render(p, r);
 }
 
-// Renders with both renderers and expects the same image; returns the graphics frame.
-Frame expect_same_as_compute(const std::string& name, const Particles& p, const FrameRequest& r) {
+// Renders with both renderers (the graphics one from buffers of `graphics_chunk` particles, 0:
+// one buffer) and expects the same image; returns the graphics frame.
+Frame expect_same_as_compute(const std::string& name, const Particles& p, const FrameRequest& r,
+                             uint64_t graphics_chunk = 0) {
   Frame compute = render_with(Renderer::Compute, p, r);
-  Frame graphics = render_with(Renderer::Graphics, p, r);
+  Frame graphics = render_with(Renderer::Graphics, p, r, graphics_chunk);
   EXPECT_EQ(graphics.ids, compute.ids) << name;
   EXPECT_EQ(graphics.rgba, compute.rgba) << name;
   EXPECT_EQ(graphics.counts.skipped, compute.counts.skipped) << name;
@@ -69,6 +73,17 @@ class GraphicsRendererTest : public ValidatedTest {
       GTEST_SKIP() << context().info().name << " lacks dynamic rendering or shader atomics";
   }
 };
+
+// Chunked uploads (ComputeRasterizerTest.ChunkedUploadGivesTheSameImage) through the graphics
+// pipeline: one draw sequence per chunk into the same keys, IDs offset by the chunk's first.
+TEST_F(GraphicsRendererTest, ChunkedUploadMatchesTheComputeRenderer) {
+  Particles p = random_particles(10007, 9);
+  FrameRequest r = full_request(p, 120, 90, View::Iso);
+  r.want_depth = r.want_ids = true;
+  expect_same_as_compute("chunked", p, r, 1000);
+  for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 1);
+  expect_same_as_compute("chunked_global_ids", p, r, 1000);
+}
 
 TEST(DepthOfDistance, KeepsTheOrderOfDistancesInsideTheDepthRange) {
   float previous = glsl::depth_of_distance(0.0f);
