@@ -2,7 +2,7 @@
 // median of each stage with the device named. Speed goals live here, never in tests.
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
-//                [--screen-bins auto|on|off]
+//                [--screen-bins auto|on|off] [--screen-bins-x N]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   std::string spec = "random:1000000", size = "1024x1024", device = "auto";
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
+  uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--screen-bins", screen_bins, "auto | on | off (screen-binned order)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--screen-bins-x", bins_x, "Screen bins across (and down) the image, 1..32")
       ->capture_default_str();
   app.add_option("--quality", quality, "exact | fast")->capture_default_str();
   app.add_option("--splat-below", splat_below, "fast: splat radius threshold, pixels")
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
     options.large_threshold = large_threshold;
     options.renderer = vki::parse_renderer(renderer);
     options.screen_bins = vki::parse_screen_bins(screen_bins);
+    options.screen_bins_x = bins_x;
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, resolve, readback, total;
@@ -101,6 +105,7 @@ int main(int argc, char** argv) {
         {"view", view},
         {"large_threshold", large_threshold},
         {"screen_binned", binned},
+        {"screen_bins_x", bins_x},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
         {"splats", counts.splats},

@@ -49,6 +49,10 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
+  VKI_REQUIRE(options.screen_bins_x >= 1 && options.screen_bins_x <= glsl::kMaxScreenBinsX,
+              UsageError,
+              "--screen-bins-x: expected 1 to " << glsl::kMaxScreenBinsX << " bins across, got "
+                                                << options.screen_bins_x);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
 }
@@ -307,8 +311,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
             vk::MemoryIntent::DeviceLocal);
     p.order = order_.address();
     p.bins = bins_.address();
-    p.bin_width = (request.width + glsl::kScreenBinsX - 1) / glsl::kScreenBinsX;
-    p.bin_height = (request.height + glsl::kScreenBinsX - 1) / glsl::kScreenBinsX;
+    p.bins_x = options_.screen_bins_x;
+    p.bin_width = (request.width + p.bins_x - 1) / p.bins_x;
+    p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
   }
   frame.screen_binned = binned;
   reserve(context_, params_, chunks_.size() * sizeof p, vk::MemoryIntent::Upload);

@@ -35,6 +35,7 @@ constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;
   ScreenBins screen_bins = ScreenBins::Auto;
+  uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)

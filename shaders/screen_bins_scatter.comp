@@ -11,7 +11,7 @@ void main() {
   uint first, bins[kBinnedPerThread], ranks[kBinnedPerThread];
   tally_bins(first, bins, ranks);
   ScreenBins totals = ScreenBins(pc.params.bins);
-  for (uint b = gl_LocalInvocationID.x; b < kScreenBins; b += 256u)
+  for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)
     if (local_count[b] != 0u) local_start[b] = atomicAdd(totals.cursor[b], local_count[b]);
   barrier();
   Order order = Order(pc.params.order);

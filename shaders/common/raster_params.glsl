@@ -39,8 +39,9 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   float splat_below;         // fast quality: spheres of a smaller projected radius (pixels)
                              // become one-pixel splats; 0 renders every sphere exactly
   float pixels_per_tan;      // height / (2 tan_y): projected size in pixels at distance 1
-  uint bin_width;            // pixels across one screen bin (kScreenBinsX across the image)
+  uint bin_width;            // pixels across one screen bin (bins_x across the image)
   uint bin_height;
+  uint bins_x;       // screen bins across (and down) the image, <= kMaxScreenBinsX
   uint first_index;  // the particle index of this chunk's first sphere (its ID when
                      // `ids` is 0): buffers of more particles than one allocation holds
                      // are rendered chunk by chunk
@@ -66,10 +67,10 @@ const uint kTilesPerItem = 16u;
 
 const uint kCounterSlots = 64u;
 
-// Screen-binned order (screen_bins.glsl): kScreenBinsX x kScreenBinsX bins over the image,
-// kBinnedPerThread particles per thread of its 256-thread workgroups.
-const uint kScreenBinsX = 32u;
-const uint kScreenBins = kScreenBinsX * kScreenBinsX;
+// Screen-binned order (screen_bins.glsl): up to kMaxScreenBinsX x kMaxScreenBinsX bins over the
+// image, kBinnedPerThread particles per thread of its 256-thread workgroups.
+const uint kMaxScreenBinsX = 32u;
+const uint kScreenBins = kMaxScreenBinsX * kMaxScreenBinsX;  // the most bins, and the buffers' size
 const uint kBinnedPerThread = 16u;
 
 const uint kPayloadColor = 0u;

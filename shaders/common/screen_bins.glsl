@@ -1,10 +1,10 @@
 // Screen-binned order, the locality pass before pass 1: a counting sort of the particles into
-// kScreenBins tiles of the image by projected centre. Pass 1 then reads them bin by bin, so its
-// key reads and atomics stay within one bin's few hundred kilobytes of keys (in cache) instead
-// of scattering over a key image larger than the cache. screen_bins_count.comp tallies the
-// bins, bin_scan.comp turns tallies into starts, screen_bins_scatter.comp writes each particle's
-// index at its bin's cursor. The order within a bin is whatever the atomics give; the keys'
-// min does not depend on it, so the image is the same bit for bit.
+// bins_x x bins_x tiles of the image (at most kScreenBins) by projected centre. Pass 1 then reads
+// them bin by bin, so its key reads and atomics stay within one bin's few hundred kilobytes of keys
+// (in cache) instead of scattering over a key image larger than the cache. screen_bins_count.comp
+// tallies the bins, bin_scan.comp turns tallies into starts, screen_bins_scatter.comp writes each
+// particle's index at its bin's cursor. The order within a bin is whatever the atomics give; the
+// keys' min does not depend on it, so the image is the same bit for bit.
 //
 // Each workgroup takes 256 * kBinnedPerThread consecutive particles and tallies them in shared
 // memory first, so global atomics are one per bin per workgroup rather than one per particle.
@@ -17,6 +17,8 @@ layout(local_size_x = 256) in;
 
 shared uint local_count[kScreenBins];
 
+uint bin_count() { return pc.params.bins_x * pc.params.bins_x; }
+
 // The bin of particle `index`: where its centre projects, clamped to the image. Particles the
 // passes will skip or cull (invalid, centre not in front of the eye) go to bin 0.
 uint screen_bin(uint index) {
@@ -28,15 +30,15 @@ uint screen_bin(uint index) {
   // Finite over positive: no NaN, at worst +-inf, which the clamp handles.
   vec2 ndc = c.xy / (c.z * vec2(p.tan_x, p.tan_y));
   vec2 pixel = vec2((ndc.x + 1.0) * 0.5 * float(p.width), (1.0 - ndc.y) * 0.5 * float(p.height));
-  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(kScreenBinsX - 1u));
-  return uint(bin.y) * kScreenBinsX + uint(bin.x);
+  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(p.bins_x - 1u));
+  return uint(bin.y) * p.bins_x + uint(bin.x);
 }
 
 // Tallies this workgroup's particles (from `first` on) in local_count; a thread's k-th particle
 // lies in bins[k] (kScreenBins past the end) at rank ranks[k] of the workgroup's tally there.
 void tally_bins(out uint first, out uint bins[kBinnedPerThread], out uint ranks[kBinnedPerThread]) {
   uint lane = gl_LocalInvocationID.x;
-  for (uint b = lane; b < kScreenBins; b += 256u) local_count[b] = 0u;
+  for (uint b = lane; b < bin_count(); b += 256u) local_count[b] = 0u;
   barrier();
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   first = group * (256u * kBinnedPerThread);  // < count: only needed groups are dispatched

@@ -11,6 +11,7 @@
 #include "io/generators.hpp"
 #include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
+#include "shaders/common/raster_params.glsl"
 #include "tests/reference/ray_caster.hpp"
 #include "tests/support/image_compare.hpp"
 #include "tests/support/test_context.hpp"
@@ -150,6 +151,15 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
   EXPECT_TRUE(ComputeRasterizer(context()).render(few, big).screen_binned);
   Scene s{"screen_binned", p, full_request(p, 97, 61, View::Front)};
   EXPECT_TRUE(check_scene(s, {.screen_bins = ScreenBins::On}).screen_binned);
+  // Any bin count from one to the most gives the same image; 0 and more are refused.
+  Frame reference = ComputeRasterizer(context(), {.screen_bins = ScreenBins::Off}).render(p, r);
+  for (uint32_t bins_x : {1u, 7u, 16u, glsl::kMaxScreenBinsX}) {
+    RasterOptions options{.screen_bins = ScreenBins::On, .screen_bins_x = bins_x};
+    SCOPED_TRACE(testing::Message() << bins_x << " bins across");
+    expect_same_frame(ComputeRasterizer(context(), options).render(p, r), reference);
+  }
+  for (uint32_t bins_x : {0u, glsl::kMaxScreenBinsX + 1})
+    EXPECT_THROW(ComputeRasterizer(context(), {.screen_bins_x = bins_x}), UsageError);
 }
 
 // More particles than one buffer holds go up in chunks rendered in turn into the same keys:
