@@ -37,7 +37,8 @@ if [[ $stages == *" render "* ]]; then
     # shellcheck disable=SC2086  # the arguments are split on purpose
     "$B/bench/bench_render" --particles $args --repeat 15 | tee -a "$out/bench.jsonl"
   done
-  for args in "--screen-bins off" "" "--order morton --screen-bins off" "--order morton"; do
+  for args in "--screen-bins off" "" "--screen-bins-x 16" "--screen-bins-x 8" \
+    "--order morton --screen-bins off" "--order morton"; do
     # shellcheck disable=SC2086
     "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 5 |
       tee -a "$out/bench.jsonl"
