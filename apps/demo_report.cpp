@@ -8,6 +8,12 @@ namespace {
 
 double share(double part, double whole) { return whole > 0 ? part / whole : 0; }
 
+// The part of vki_visualize outside its four timed stages: command submission and waits,
+// the readback of the image, agreement between ranks.
+double other_ms(const VisTotals& v) {
+  return std::max(0.0, v.visualize_ms - v.prepare_ms - v.render_ms - v.composite_ms - v.write_ms);
+}
+
 }  // namespace
 
 double visible_vis_ms(const DemoReport& r) { return r.vis.snapshot_ms + r.vis.waited_ms; }
@@ -46,6 +52,7 @@ void print_demo_table(const DemoReport& r) {
   row("  render", v.render_ms, true);
   row("  composite", v.composite_ms, true);
   row("  write PNG", v.write_ms, true);
+  row("  other (submits, readback, waits)", other_ms(v), true);
   row("total (wall)", r.wall_ms, false);
   std::printf(
       "  frames %llu, %.1f steps/s; visualization is %.1f%% of the total (%.1f%% on top "
@@ -90,6 +97,7 @@ nlohmann::json demo_json(const DemoReport& r) {
         {"render", v.render_ms},
         {"composite", v.composite_ms},
         {"write", v.write_ms},
+        {"other", other_ms(v)},
         {"hidden", hidden_vis_ms(r)},
         {"first_frame", v.first_frame_ms},
         {"first_frame_stages",
