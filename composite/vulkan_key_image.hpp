@@ -34,7 +34,7 @@ class VulkanKeyImage : public KeyImage {
   vk::Buffer& keys_;
   uint32_t width_, height_;
   vk::Buffer incoming_;  // device copy of the last received region
-  vk::Buffer readback_;  // staging of reads, kept between frames
+  vk::Buffer readback_;  // staging of this image's reads, kept from one read to the next
   std::vector<uint64_t> scratch_;
 };
 

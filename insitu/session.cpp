@@ -249,11 +249,22 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   const std::string path = writes ? settings_.output.path(step) : "";
   agreed_step(t, "vki_visualize: writing the image", VKI_ERROR_IO, VKI_ERROR_IO, [&] {
-    if (writer_) writer_->wait();  // the previous frame's file: complete, or its failure now
-    if (!writes) return;
-    if (!writer_) return write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
-    writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
-                   h = out.frame.height] { write_png(path, rgba, w, h); });
+    if (!writer_) {
+      if (writes) write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
+      return;
+    }
+    // The previous frame's file: complete, or its failure reported now; this frame is handed
+    // over either way, so one failed file costs one file.
+    std::exception_ptr previous;
+    try {
+      writer_->wait();
+    } catch (...) {
+      previous = std::current_exception();
+    }
+    if (writes)
+      writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
+                     h = out.frame.height] { write_png(path, rgba, w, h); });
+    if (previous) std::rethrow_exception(previous);
   });
   stats.write_ms = writes ? ms_since(write_start) : 0;
   copy_text(stats.output, path);

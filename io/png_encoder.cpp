@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <limits>
 
 #include "util/error.hpp"
@@ -30,6 +31,18 @@ void put_chunk(std::vector<uint8_t>& out, const char (&type)[5], const uint8_t* 
   put32(out, static_cast<uint32_t>(crc32_z(0, out.data() + start, out.size() - start)));
 }
 
+// deflateEnd on every way out, exceptions included.
+struct Deflater {
+  z_stream z{};
+  Deflater() {
+    VKI_REQUIRE(deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) == Z_OK,
+                Error, "PNG: deflateInit2 failed");
+  }
+  ~Deflater() { deflateEnd(&z); }
+  Deflater(const Deflater&) = delete;
+  Deflater& operator=(const Deflater&) = delete;
+};
+
 struct Band {
   std::vector<uint8_t> deflated;  // raw deflate, ending in a sync flush (or the final block)
   uLong adler = 0;                // Adler-32 of the band's filtered bytes
@@ -54,9 +67,8 @@ Band deflate_band(const uint8_t* rgba, uint64_t stride, uint64_t row0, uint64_t 
   }
   band.adler = adler32_z(adler32_z(0, nullptr, 0), filtered.data(), filtered.size());
 
-  z_stream z{};
-  VKI_REQUIRE(deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) == Z_OK, Error,
-              "PNG: deflateInit2 failed");
+  Deflater deflater;
+  z_stream& z = deflater.z;
   band.deflated.resize(deflateBound(&z, filtered.size()) + 64);
   z.next_in = filtered.data();
   z.next_out = band.deflated.data();
@@ -80,7 +92,6 @@ Band deflate_band(const uint8_t* rgba, uint64_t stride, uint64_t row0, uint64_t 
     if (all_fed && in_left == 0 && !last && z.avail_out != 0) break;  // flushed completely
   }
   band.deflated.resize(static_cast<uint64_t>(z.next_out - band.deflated.data()));
-  deflateEnd(&z);
   return band;
 }
 
@@ -97,15 +108,23 @@ std::vector<std::uint8_t> encode_png_rgba8(const std::uint8_t* rgba, std::uint32
   const uint64_t rows_per_band = std::max<uint64_t>(1, kPngBandBytes / (stride + 1));
   const uint64_t band_count = (height + rows_per_band - 1) / rows_per_band;
   std::vector<Band> bands(band_count);
+  std::vector<std::exception_ptr> errors(band_count);  // a throw must not leave its thread
   parallel_for(
       band_count,
       [&](uint64_t begin, uint64_t end) {
-        for (uint64_t b = begin; b < end; ++b)
-          bands[b] = deflate_band(rgba, stride, b * rows_per_band,
-                                  std::min<uint64_t>(height, (b + 1) * rows_per_band),
-                                  b + 1 == band_count);
+        for (uint64_t b = begin; b < end; ++b) {
+          try {
+            bands[b] = deflate_band(rgba, stride, b * rows_per_band,
+                                    std::min<uint64_t>(height, (b + 1) * rows_per_band),
+                                    b + 1 == band_count);
+          } catch (...) {
+            errors[b] = std::current_exception();
+          }
+        }
       },
       1);
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
 
   // One zlib stream: header (deflate, 32 KiB window, fastest), the bands, the combined Adler-32.
   std::vector<uint8_t> stream = {0x78, 0x01};

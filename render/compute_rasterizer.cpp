@@ -105,21 +105,22 @@ void ComputeRasterizer::check_request(const FrameRequest& request) const {
 }
 
 uint64_t ComputeRasterizer::chunk_particles() const {
-  if (options_.chunk_particles) return options_.chunk_particles;
-  return context_.info().max_memory_allocation_size / (4 * sizeof(float));
+  const uint64_t most = context_.info().max_memory_allocation_size / (4 * sizeof(float));
+  return options_.chunk_particles ? std::min(options_.chunk_particles, most) : most;
 }
 
 void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
-                           bool with_scalars, uint64_t chunk_particles) {
+                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels) {
   const uint64_t n = particles.size(), chunk = std::min(n, chunk_particles);
   const uint64_t per_particle =
       16 + (with_scalars ? 4 : 0) + (particles.global_index.empty() ? 0 : 4);
-  const uint64_t bytes = n * per_particle + 2 * chunk * sizeof(uint32_t);  // + large list, order
+  // + a chunk's large list, screen-bin order and bins; the keys, RGBA8 and depth of the image
+  const uint64_t bytes = n * per_particle + 3 * chunk * sizeof(uint32_t) + image_pixels * 16;
   VKI_REQUIRE(bytes <= info.device_local_heap_bytes, UsageError,
               particles.source << ": " << n << " particles need " << bytes
                                << " bytes of device memory (" << per_particle
-                               << " per particle, plus work buffers); " << info.name << " has "
-                               << info.device_local_heap_bytes
+                               << " per particle, plus work buffers and the image); " << info.name
+                               << " has " << info.device_local_heap_bytes
                                << " bytes in its largest device-local heap");
 }
 
@@ -139,11 +140,12 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
               particles.source << ": " << particles.global_index.size() << " global indices for "
                                << n << " particles");
   const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
-  check_particle_memory(context_.info(), particles, with_scalars, chunk_particles());
+  check_particle_memory(context_.info(), particles, with_scalars, chunk_particles(),
+                        uint64_t{request.width} * request.height);
   prepare(request, n, std::min(n, chunk_particles()), frame);
   const uint64_t per_chunk = chunk_particles();
   const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
-  if (uploaded_.size() < chunks) uploaded_.resize(chunks);
+  uploaded_.resize(chunks);  // frees the buffers of chunks a bigger upload needed
   chunks_.clear();
   const glm::dvec3 eye = request.camera.eye;
   for (uint64_t c = 0; c < chunks; ++c) {
@@ -168,6 +170,8 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
         },
         staging_);
     Chunk chunk{b.spheres.address(), 0, 0, first, count};
+    if (!with_scalars) b.scalars = {};
+    if (particles.global_index.empty()) b.ids = {};
     if (with_scalars) {
       std::vector<float> scalars(particles.scalar.begin() + first,
                                  particles.scalar.begin() + first + count);
@@ -307,9 +311,11 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     uint64_t largest_chunk = 0;
     for (const Chunk& chunk : chunks_) largest_chunk = std::max(largest_chunk, chunk.count);
     reserve(context_, order_, largest_chunk * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    reserve(context_, bin_of_, largest_chunk * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
             vk::MemoryIntent::DeviceLocal);
     p.order = order_.address();
+    p.bin_of = bin_of_.address();
     p.bins = bins_.address();
     p.bins_x = options_.screen_bins_x;
     p.bin_width = (request.width + p.bins_x - 1) / p.bins_x;

@@ -56,9 +56,10 @@ struct SharedSpheres {
 };
 
 // Refuses, with how many bytes it needs, an upload of `particles` (16 bytes each, 4 more for a
-// scalar or a global index, plus per-chunk work buffers) that the device's memory cannot hold.
+// scalar or a global index, plus per-chunk work buffers and 16 bytes per image pixel: keys,
+// RGBA8, depth) that the device's memory cannot hold.
 void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
-                           bool with_scalars, uint64_t chunk_particles);
+                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels);
 
 enum class Payload : uint32_t { Color = 0, Id = 1 };  // raster_params.glsl kPayload*
 
@@ -105,7 +106,8 @@ class ComputeRasterizer {
   };
   std::vector<ChunkBuffers> uploaded_;
   vk::Buffer large_tiles_, large_list_, counters_, params_;
-  vk::Buffer order_, bins_;  // screen-binned order: a slot per particle, the bins' tallies
+  // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies.
+  vk::Buffer order_, bin_of_, bins_;
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;   // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;  // and by readbacks

@@ -9,7 +9,7 @@ shared uint local_start[kScreenBins];
 
 void main() {
   uint first, bins[kBinnedPerThread], ranks[kBinnedPerThread];
-  tally_bins(first, bins, ranks);
+  tally_bins(true, first, bins, ranks);
   ScreenBins totals = ScreenBins(pc.params.bins);
   for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)
     if (local_count[b] != 0u) local_start[b] = atomicAdd(totals.cursor[b], local_count[b]);

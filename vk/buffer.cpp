@@ -161,8 +161,9 @@ void Buffer::upload_generated(VkDeviceSize size, const Fill& fill, Buffer& stagi
     fill(std::span(static_cast<std::byte*>(mapped_), size), 0);
     return;
   }
-  if (!staging || staging.mapped() == nullptr)
-    staging = Buffer(*context_, std::min<VkDeviceSize>(size, kStagingChunk), MemoryIntent::Upload);
+  const VkDeviceSize chunk = std::min<VkDeviceSize>(size, kStagingChunk);
+  if (!staging || staging.mapped() == nullptr || staging.size() < chunk)
+    staging = Buffer(*context_, chunk, MemoryIntent::Upload);
   copy_through(staging, 0, size, fill);
 }
 

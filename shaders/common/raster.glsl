@@ -19,6 +19,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Sca
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BinOf { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
   uint count[kScreenBins];   // particles per bin
   uint cursor[kScreenBins];  // next free slot of each bin in Order (from bin_scan.comp)

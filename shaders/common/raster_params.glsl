@@ -45,6 +45,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint first_index;  // the particle index of this chunk's first sphere (its ID when
                      // `ids` is 0): buffers of more particles than one allocation holds
                      // are rendered chunk by chunk
+  uint64_t bin_of;   // uint screen bin per particle (binning passes), or 0
 };
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that

@@ -27,25 +27,37 @@ uint screen_bin(uint index) {
   if (!sphere_valid(sphere)) return 0u;
   vec3 c = camera_center(sphere);
   if (!(c.z > 0.0)) return 0u;
-  // Finite over positive: no NaN, at worst +-inf, which the clamp handles.
   vec2 ndc = c.xy / (c.z * vec2(p.tan_x, p.tan_y));
   vec2 pixel = vec2((ndc.x + 1.0) * 0.5 * float(p.width), (1.0 - ndc.y) * 0.5 * float(p.height));
+  // Clamped again as integers: a NaN (overflowing coordinates) converts to an unknown uint.
   vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(p.bins_x - 1u));
-  return uint(bin.y) * p.bins_x + uint(bin.x);
+  return min(uint(bin.y), p.bins_x - 1u) * p.bins_x + min(uint(bin.x), p.bins_x - 1u);
 }
 
 // Tallies this workgroup's particles (from `first` on) in local_count; a thread's k-th particle
 // lies in bins[k] (kScreenBins past the end) at rank ranks[k] of the workgroup's tally there.
-void tally_bins(out uint first, out uint bins[kBinnedPerThread], out uint ranks[kBinnedPerThread]) {
+// The count pass projects the particles and stores their bins in BinOf; the scatter pass reads
+// them back, so both passes agree on every bin however each pipeline's float maths compiled
+// (and the scatter reads 4 bytes a particle instead of 16).
+void tally_bins(bool stored, out uint first, out uint bins[kBinnedPerThread],
+                out uint ranks[kBinnedPerThread]) {
   uint lane = gl_LocalInvocationID.x;
   for (uint b = lane; b < bin_count(); b += 256u) local_count[b] = 0u;
   barrier();
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  first = group * (256u * kBinnedPerThread);  // < count: only needed groups are dispatched
-  uint left = pc.params.count - first;        // no overflow past 2^32 near the end
+  first = group * (256u * kBinnedPerThread);  // no overflow past 2^32 near the end:
+  // the grid may round up to a few groups past the particles, which then take none.
+  uint left = first < pc.params.count ? pc.params.count - first : 0u;
   for (uint k = 0u; k < kBinnedPerThread; ++k) {
     uint offset = k * 256u + lane;
-    bins[k] = offset < left ? screen_bin(first + offset) : kScreenBins;
+    if (offset >= left) {
+      bins[k] = kScreenBins;
+    } else if (stored) {
+      bins[k] = BinOf(pc.params.bin_of).v[first + offset];
+    } else {
+      bins[k] = screen_bin(first + offset);
+      BinOf(pc.params.bin_of).v[first + offset] = bins[k];
+    }
     ranks[k] = bins[k] < kScreenBins ? atomicAdd(local_count[bins[k]], 1u) : 0u;
   }
   barrier();

@@ -105,7 +105,8 @@ TEST_F(BackgroundWrite, AFailedWriteIsTheNextCallsIoError) {
   ASSERT_EQ(vki_finalize(ctx), VKI_OK) << vki_last_error();
   EXPECT_TRUE(fs::is_regular_file(dir / "frame_0.png"));
   EXPECT_TRUE(fs::is_regular_file(dir / "frame_3.png"));
-  EXPECT_FALSE(fs::exists(dir / "frame_2.png")) << "step 2 failed before handing its frame over";
+  EXPECT_TRUE(fs::is_regular_file(dir / "frame_2.png"))
+      << "step 2 reported step 1's failure but still handed its own frame over";
 
   // The last frame's failure is vki_finalize's, which releases the context all the same.
   const fs::path last = fresh_dir("failing_last");

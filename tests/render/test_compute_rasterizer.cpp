@@ -121,6 +121,7 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
   p.spheres[5] = {0.5, -2.0, 0.5, 0.01};  // behind the eye of the close camera below
   p.spheres[6] = {0.4, 0.6, 0.5, 0.2};    // a footprint for the large pass
   FrameRequest r = full_request(p, 133, 71, View::Iso);
+  p.spheres[7] = {3e38, -3e38, 3e38, 1.0};  // finite, but its projection overflows
   r.want_depth = r.want_ids = true;
   for (bool close : {false, true}) {
     if (close) {
@@ -204,17 +205,17 @@ TEST(ParticleMemory, RefusalSaysHowMuchIsNeeded) {
   Particles p = random_particles(100000, 1);
   p.source = "random:100000";
   try {
-    check_particle_memory(info, p, true, 50000);
+    check_particle_memory(info, p, true, 50000, 100 * 50);
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("random:100000: 100000 particles need 2400000 bytes"),
+    EXPECT_NE(std::string(e.what()).find("random:100000: 100000 particles need 2680000 bytes"),
               std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("small card has 1000000 bytes"), std::string::npos)
         << e.what();
   }
-  info.device_local_heap_bytes = 2400000;
-  EXPECT_NO_THROW(check_particle_memory(info, p, true, 50000));
+  info.device_local_heap_bytes = 2680000;
+  EXPECT_NO_THROW(check_particle_memory(info, p, true, 50000, 100 * 50));
 }
 
 TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
