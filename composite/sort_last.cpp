@@ -19,7 +19,10 @@ CompositeStats composite_keys(Transport& transport, vk::Context& context,
   if (options.compositor.run)
     return options.compositor.run(transport, rasterizer.key_buffer(), request.width, request.height,
                                   composite, empty);
-  if (options.backend == CombineBackend::Vulkan) {
+  // One rank and a lossless codec: no message and nothing to combine, so the CPU backend need
+  // not bring the keys to the host and back; the device image runs the empty schedule.
+  const bool nothing_to_combine = transport.size() == 1 && composite.codec != Codec::Compact;
+  if (options.backend == CombineBackend::Vulkan || nothing_to_combine) {
     VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height);
     return run_composite(transport, image, composite, empty);
   }
