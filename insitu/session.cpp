@@ -253,18 +253,11 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
       if (writes) write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
       return;
     }
-    // The previous frame's file: complete, or its failure reported now; this frame is handed
-    // over either way, so one failed file costs one file.
-    std::exception_ptr previous;
-    try {
-      writer_->wait();
-    } catch (...) {
-      previous = std::current_exception();
-    }
-    if (writes)
-      writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
-                     h = out.frame.height] { write_png(path, rgba, w, h); });
-    if (previous) std::rethrow_exception(previous);
+    // The previous frame's file: complete, or its failure reported now, after this frame has
+    // been handed over (post), so one failed file costs one file.
+    if (!writes) return writer_->wait();
+    writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
+                   h = out.frame.height] { write_png(path, rgba, w, h); });
   });
   stats.write_ms = writes ? ms_since(write_start) : 0;
   copy_text(stats.output, path);

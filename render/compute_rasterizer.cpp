@@ -142,8 +142,8 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
   const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
   check_particle_memory(context_.info(), particles, with_scalars, chunk_particles(),
                         uint64_t{request.width} * request.height);
-  prepare(request, n, std::min(n, chunk_particles()), frame);
   const uint64_t per_chunk = chunk_particles();
+  prepare(request, n, std::min(n, per_chunk), frame);
   const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
   uploaded_.resize(chunks);  // frees the buffers of chunks a bigger upload needed
   chunks_.clear();
@@ -223,6 +223,7 @@ void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, uint64_
   reserve(context_, keys_, pixels * sizeof(uint64_t),
           options_.exportable_keys ? vk::MemoryIntent::Exportable : vk::MemoryIntent::DeviceLocal);
   particle_count_ = n;
+  largest_chunk_ = largest_chunk;
   frame.width = request.width;
   frame.height = request.height;
   frame.counts.input = n;
@@ -308,10 +309,8 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
   const bool binned = screen_binned(request);
   if (binned) {
-    uint64_t largest_chunk = 0;
-    for (const Chunk& chunk : chunks_) largest_chunk = std::max(largest_chunk, chunk.count);
-    reserve(context_, order_, largest_chunk * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-    reserve(context_, bin_of_, largest_chunk * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
             vk::MemoryIntent::DeviceLocal);
     p.order = order_.address();

@@ -111,7 +111,7 @@ class ComputeRasterizer {
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;   // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;  // and by readbacks
-  uint64_t particle_count_ = 0;
+  uint64_t particle_count_ = 0, largest_chunk_ = 0;
   std::pair<double, double> scalar_range_{0, 1};
   struct Chunk {  // what one pass of render_keys reads: our own upload, or a shared buffer
     uint64_t spheres = 0, scalars = 0, ids = 0;  // device addresses; 0: none

@@ -17,11 +17,16 @@ BackgroundJob::~BackgroundJob() {
 }
 
 void BackgroundJob::post(std::function<void()> job) {
-  wait();
-  std::lock_guard lock(mutex_);
-  job_ = std::move(job);
-  busy_ = true;
+  std::exception_ptr previous;
+  {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return !busy_; });
+    previous = std::exchange(error_, nullptr);
+    job_ = std::move(job);
+    busy_ = true;
+  }
   changed_.notify_all();
+  if (previous) std::rethrow_exception(previous);
 }
 
 void BackgroundJob::wait() {

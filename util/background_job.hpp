@@ -1,7 +1,7 @@
 // One worker thread that runs one job at a time, for work that overlaps the caller's (a frame
 // rendered while the simulation steps, a PNG encoded while it renders the next). At most one job
 // is in flight, so what the jobs hold stays bounded; a job's exception is rethrown to the caller
-// by the next post() or wait().
+// by the next post() (after it has started its own job) or wait().
 #pragma once
 
 #include <condition_variable>
@@ -19,8 +19,8 @@ class BackgroundJob {
   BackgroundJob(const BackgroundJob&) = delete;
   BackgroundJob& operator=(const BackgroundJob&) = delete;
 
-  // Waits for the job in flight (rethrowing its error, in which case `job` is not run), then
-  // starts `job` on the worker thread.
+  // Waits for the job in flight, starts `job` on the worker thread, then rethrows the error of
+  // the job that ended, if any: one failed job never costs the next.
   void post(std::function<void()> job);
   // Waits until no job is in flight; rethrows the error of the one that just ended, if any.
   void wait();
