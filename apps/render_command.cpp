@@ -113,6 +113,10 @@ Run add_render_command(CLI::App& app) {
                   "auto | on | off: compute renderer reads particles sorted by screen bin (auto: "
                   "key images over 32 MiB)")
       ->capture_default_str();
+  cmd->add_option("--shared-tiles", f->shared_tiles,
+                  "auto | on | off: binned frames draw in 64x64-pixel key tiles in shared memory "
+                  "(auto: on GPUs)")
+      ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")
       ->capture_default_str();

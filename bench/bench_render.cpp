@@ -2,7 +2,7 @@
 // median of each stage with the device named. Speed goals live here, never in tests.
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
-//                [--screen-bins auto|on|off] [--screen-bins-x N]
+//                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
-  std::string renderer = "compute", screen_bins = "auto";
+  std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -51,7 +51,12 @@ int main(int argc, char** argv) {
   app.add_option("--screen-bins", screen_bins, "auto | on | off (screen-binned order)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
-  app.add_option("--screen-bins-x", bins_x, "Screen bins across (and down) the image, 1..32")
+  app.add_option("--shared-tiles", shared_tiles,
+                 "auto | on | off (binned frames draw in shared key tiles where they fit)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--screen-bins-x", bins_x,
+                 "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
   app.add_option("--quality", quality, "exact | fast")->capture_default_str();
   app.add_option("--splat-below", splat_below, "fast: splat radius threshold, pixels")
@@ -78,20 +83,23 @@ int main(int argc, char** argv) {
     options.renderer = vki::parse_renderer(renderer);
     options.screen_bins = vki::parse_screen_bins(screen_bins);
     options.screen_bins_x = bins_x;
+    options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
-    std::vector<double> upload, render, resolve, readback, total;
+    std::vector<double> upload, render, binning, resolve, readback, total;
     vki::FrameCounts counts;
-    bool binned = false;
+    bool binned = false, tiles = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
       render.push_back(f.timings.render_ms.value_or(0));
+      binning.push_back(f.timings.binning_ms.value_or(0));
       resolve.push_back(f.timings.resolve_ms.value_or(0));
       readback.push_back(f.timings.readback_ms);
       total.push_back(f.timings.total_ms);
       counts = f.counts;
       binned = f.screen_binned;
+      tiles = f.shared_tiles;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -105,6 +113,7 @@ int main(int argc, char** argv) {
         {"view", view},
         {"large_threshold", large_threshold},
         {"screen_binned", binned},
+        {"shared_tiles", tiles},
         {"screen_bins_x", bins_x},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
@@ -112,6 +121,7 @@ int main(int argc, char** argv) {
         {"median_ms",
          {{"upload", median(upload)},
           {"render", median(render)},
+          {"binning", median(binning)},
           {"resolve", median(resolve)},
           {"readback", median(readback)},
           {"total", median(total)}}},

@@ -55,6 +55,16 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
                                                 << options.screen_bins_x);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
+  const vk::DeviceInfo& info = context.info();
+  if (info.shared_int64_atomics &&
+      info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
+    tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t));
+}
+
+bool shared_tiles_fit(uint32_t width, uint32_t height) {
+  const uint64_t across = (uint64_t{width} + glsl::kBinTileSide - 1) / glsl::kBinTileSide;
+  const uint64_t down = (uint64_t{height} + glsl::kBinTileSide - 1) / glsl::kBinTileSide;
+  return across * down <= glsl::kScreenBins;
 }
 
 Renderer parse_renderer(const std::string& text) {
@@ -74,6 +84,25 @@ bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
   if (graphics_pass_ || particle_count_ == 0) return false;
   if (options_.screen_bins != ScreenBins::Auto) return options_.screen_bins == ScreenBins::On;
   return uint64_t{request.width} * request.height * sizeof(uint64_t) > kAutoBinnedKeyBytes;
+}
+
+SharedTiles parse_shared_tiles(const std::string& text) {
+  if (text == "auto") return SharedTiles::Auto;
+  if (text == "on") return SharedTiles::On;
+  if (text == "off") return SharedTiles::Off;
+  throw UsageError("--shared-tiles: expected auto, on or off, got '" + text + "'");
+}
+
+bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
+  if (!tile_pass_ || !shared_tiles_fit(request.width, request.height)) return false;
+  if (options_.shared_tiles != SharedTiles::Auto) return options_.shared_tiles == SharedTiles::On;
+  return context_.info().type != VK_PHYSICAL_DEVICE_TYPE_CPU;
+}
+
+// Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per
+// kSegmentParticles particles.
+uint64_t ComputeRasterizer::segment_capacity(uint64_t particles) const {
+  return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
 // By default, room for 16 screens' worth of tiles (at least 16384 items). Past that the
@@ -243,9 +272,10 @@ void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, 
 }
 
 // One command buffer for all chunks: each reads its own RasterParams slot and starts with
-// empty large-pass lists and bins; the keys and counters accumulate over the chunks.
-void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request,
-                                      bool binned) {
+// empty large-pass lists and bins; the keys and counters accumulate over the chunks. Timestamp
+// 0 starts the frame, 1 + 2c and 2 + 2c bracket chunk c's binning, the last one ends the frame.
+void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned,
+                                      bool tiles, vk::Timestamps& timestamps) {
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
@@ -265,10 +295,19 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
       graphics_pass_->record(cb, params, request.width, request.height, count);
       continue;
     }
-    if (binned) record_screen_bins(cb, params, count);
-    vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup,
-                                 context_.info().max_compute_work_group_count[0]);
-    small_pass_.dispatch(cb, &params, grid.x, grid.y);
+    if (binned) {
+      timestamps.write(cb, 1 + 2 * static_cast<uint32_t>(c));
+      record_screen_bins(cb, params, count);
+      timestamps.write(cb, 2 + 2 * static_cast<uint32_t>(c));
+    }
+    const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
+    if (tiles) {
+      vk::Grid grid = vk::grid_for(segment_capacity(count), max_groups);
+      tile_pass_->dispatch(cb, &params, grid.x, grid.y);
+    } else {
+      vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
+      small_pass_.dispatch(cb, &params, grid.x, grid.y);
+    }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
   }
@@ -307,7 +346,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.splat_below =
       request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
-  const bool binned = screen_binned(request);
+  const bool binned = screen_binned(request), tiles = binned && shared_tiles(request);
   if (binned) {
     reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
@@ -316,11 +355,21 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.order = order_.address();
     p.bin_of = bin_of_.address();
     p.bins = bins_.address();
-    p.bins_x = options_.screen_bins_x;
-    p.bin_width = (request.width + p.bins_x - 1) / p.bins_x;
-    p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
+    if (tiles) {
+      reserve(context_, segments_, 16 + segment_capacity(largest_chunk_) * 16,
+              vk::MemoryIntent::DeviceLocal);
+      p.segments = segments_.address();
+      p.bin_width = p.bin_height = glsl::kBinTileSide;
+      p.bins_x = (request.width + p.bin_width - 1) / p.bin_width;
+      p.bins_y = (request.height + p.bin_height - 1) / p.bin_height;
+    } else {
+      p.bins_x = p.bins_y = options_.screen_bins_x;
+      p.bin_width = (request.width + p.bins_x - 1) / p.bins_x;
+      p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
+    }
   }
   frame.screen_binned = binned;
+  frame.shared_tiles = tiles;
   reserve(context_, params_, chunks_.size() * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     const Chunk& chunk = chunks_[c];
@@ -332,14 +381,21 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     std::memcpy(static_cast<std::byte*>(params_.mapped()) + c * sizeof p, &p, sizeof p);
   }
 
-  vk::Timestamps timestamps(context_, 2);
+  const uint32_t last = 1 + 2 * static_cast<uint32_t>(chunks_.size());
+  vk::Timestamps timestamps(context_, last + 1);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
-    record_raster(cb, request, binned);
-    timestamps.write(cb, 1);
+    record_raster(cb, request, binned, tiles, timestamps);
+    timestamps.write(cb, last);
   });
-  if (!frame.timings.render_ms) frame.timings.render_ms = timestamps.elapsed_ms(0, 1);
+  if (!frame.timings.render_ms) {
+    frame.timings.render_ms = timestamps.elapsed_ms(0, last);
+    for (uint32_t c = 0; binned && c < chunks_.size(); ++c) {
+      std::optional<double> ms = timestamps.elapsed_ms(1 + 2 * c, 2 + 2 * c);
+      if (ms) frame.timings.binning_ms = frame.timings.binning_ms.value_or(0) + *ms;
+    }
+  }
   glsl::RasterCounters slots[glsl::kCounterSlots], counters{};
   std::memcpy(slots, counters_.mapped(), sizeof slots);
   for (const glsl::RasterCounters& c : slots) {

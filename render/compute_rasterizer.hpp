@@ -18,6 +18,7 @@
 #include "vk/buffer.hpp"
 #include "vk/compute_pipeline.hpp"
 #include "vk/context.hpp"
+#include "vk/timestamps.hpp"
 
 namespace vki {
 
@@ -32,9 +33,21 @@ enum class ScreenBins { Auto, On, Off };
 ScreenBins parse_screen_bins(const std::string& text);  // `--screen-bins auto|on|off`
 constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
 
+enum class SharedTiles { Auto, On, Off };
+SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles auto|on|off`
+
+// Whether a binned frame of this size can draw pass 1 in shared key tiles: its bins of
+// kBinTileSide x kBinTileSide pixels number at most kScreenBins (images up to 16.7 Mpixels).
+bool shared_tiles_fit(uint32_t width, uint32_t height);
+
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;
   ScreenBins screen_bins = ScreenBins::Auto;
+  // Whether binned frames draw pass 1 in shared key tiles, where the device (64-bit shared
+  // atomics, 32 KiB of shared memory) and the image size allow; otherwise in screen_bins_x x
+  // screen_bins_x bins straight into the key image. Auto: on GPUs, not on CPU devices
+  // (lavapipe), whose shared memory is ordinary memory (measured, docs/performance.md).
+  SharedTiles shared_tiles = SharedTiles::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
@@ -92,22 +105,27 @@ class ComputeRasterizer {
   void prepare(const FrameRequest& request, uint64_t particles, uint64_t largest_chunk,
                Frame& frame);
   bool screen_binned(const FrameRequest& request) const;
-  void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned);
+  bool shared_tiles(const FrameRequest& request) const;
+  void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
+                     vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
+  uint64_t segment_capacity(uint64_t particles) const;
   uint32_t large_tile_capacity(const FrameRequest& request) const;
 
   vk::Context& context_;
   RasterOptions options_;
   const vk::ComputePipeline &small_pass_, &large_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
+  const vk::ComputePipeline* tile_pass_ = nullptr;     // where the device has what it needs
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
   struct ChunkBuffers {                                // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
   };
   std::vector<ChunkBuffers> uploaded_;
   vk::Buffer large_tiles_, large_list_, counters_, params_;
-  // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies.
-  vk::Buffer order_, bin_of_, bins_;
+  // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies, and the
+  // bins' segments for the shared-tile pass.
+  vk::Buffer order_, bin_of_, bins_, segments_;
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;   // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;  // and by readbacks

@@ -35,6 +35,7 @@ struct FrameCounts {
 struct FrameTimings {
   double upload_ms = 0;
   std::optional<double> render_ms;
+  std::optional<double> binning_ms;  // the part of render_ms spent in the screen-bin sort
   std::optional<double> resolve_ms;
   double readback_ms = 0;
   double total_ms = 0;  // wall clock of the whole render() call
@@ -48,6 +49,7 @@ struct Frame {
   FrameCounts counts;
   FrameTimings timings;
   bool screen_binned = false;  // pass 1 read the particles in screen-binned order
+  bool shared_tiles = false;   // and drew them into shared key tiles (rasterize_tiles.comp)
 };
 
 }  // namespace vki

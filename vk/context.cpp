@@ -155,6 +155,7 @@ Context::Context(const ContextOptions& options) {
     auto f12 = make<VkPhysicalDeviceVulkan12Features>(
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
     f12.shaderBufferInt64Atomics = VK_TRUE;
+    f12.shaderSharedInt64Atomics = info_.shared_int64_atomics;
     f12.timelineSemaphore = VK_TRUE;
     f12.bufferDeviceAddress = VK_TRUE;
     f12.scalarBlockLayout = VK_TRUE;

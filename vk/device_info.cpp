@@ -83,6 +83,7 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   for (int i = 0; i < 3; ++i)
     d.max_compute_work_group_count[i] = limits.maxComputeWorkGroupCount[i];
   d.max_compute_work_group_invocations = limits.maxComputeWorkGroupInvocations;
+  d.max_compute_shared_memory = limits.maxComputeSharedMemorySize;
   d.max_push_constants_size = limits.maxPushConstantsSize;
   d.timestamp_period_ns = limits.timestampPeriod;
   // Driver properties are core only from 1.2; older devices leave the strings empty.
@@ -118,6 +119,7 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
     vkGetPhysicalDeviceFeatures2(physical, &features);
     d.shader_int64 = features.features.shaderInt64;
     d.buffer_int64_atomics = f12.shaderBufferInt64Atomics;
+    d.shared_int64_atomics = f12.shaderSharedInt64Atomics;
     d.timeline_semaphore = f12.timelineSemaphore;
     d.buffer_device_address = f12.bufferDeviceAddress;
     d.scalar_block_layout = f12.scalarBlockLayout;

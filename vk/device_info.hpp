@@ -42,6 +42,10 @@ struct DeviceInfo {
   bool scalar_block_layout = false;
   bool external_memory_fd = false;
   bool external_semaphore_fd = false;
+  // Optional: 64-bit atomics on workgroup-shared memory and how much of it a workgroup may use
+  // (the compute rasterizer's shared key tiles, render/compute_rasterizer.hpp).
+  bool shared_int64_atomics = false;
+  uint32_t max_compute_shared_memory = 0;
 };
 
 // Names of required features the device lacks; empty when the device is usable.

@@ -24,6 +24,11 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
   uint count[kScreenBins];   // particles per bin
   uint cursor[kScreenBins];  // next free slot of each bin in Order (from bin_scan.comp)
 };
+layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BinSegments {
+  uint count;  // segments, written by bin_scan.comp
+  uint pad[3];
+  uvec4 item[];  // (bin, its first slot in Order, particles, 0)
+};
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LargeList {
   uint count;
   uint index[];
@@ -119,6 +124,21 @@ float ray_sphere_entry(vec3 d, vec3 c, float r) {
   return outside / (b + sqrt(disc));
 }
 
+#ifdef VKI_SHARED_TILE
+// rasterize_tiles.comp: the keys of this workgroup's screen bin, in shared memory. Pixels of the
+// bin are min-combined there and merged into the key image once at the end; the few pixels of
+// its spheres that fall outside the bin go to the key image directly.
+shared uint64_t tile_keys[kBinTilePixels];
+ivec2 tile_origin;  // the bin's top-left pixel; the bin is bin_width x bin_height pixels
+
+// The slot of pixel (i, j) in tile_keys, or -1 outside the bin.
+int tile_slot(int i, int j) {
+  ivec2 at = ivec2(i, j) - tile_origin;
+  ivec2 size = ivec2(pc.params.bin_width, pc.params.bin_height);
+  return all(greaterThanEqual(at, ivec2(0))) && all(lessThan(at, size)) ? at.y * size.x + at.x : -1;
+}
+#endif
+
 // Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
 // A splat is lit as if facing the eye; a sphere by its surface normal where it is resolvable.
 void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
@@ -129,7 +149,12 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
   uint64_t depth = uint64_t(floatBitsToUint(t)) << 32;
   // Early depth test before shading: keys only decrease, so a stale read costs at most an
   // unneeded atomic, never a wrong pixel.
+#ifdef VKI_SHARED_TILE
+  int local = tile_slot(i, j);
+  if (depth > (local >= 0 ? tile_keys[local] : row.k[pixel])) return;
+#else
   if (depth > row.k[pixel]) return;
+#endif
   uint global = p.ids != 0ul ? Ids(p.ids).v[index] : p.first_index + index;
   uint payload;
   if (p.payload == kPayloadId) {
@@ -143,6 +168,12 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
     payload = pack_rgba8(shade(p.shading, base, normal, d));
   }
   uint64_t key = depth | payload;
+#ifdef VKI_SHARED_TILE
+  if (local >= 0) {
+    if (key < tile_keys[local]) atomicMin(tile_keys[local], key);
+    return;
+  }
+#endif
   if (key < row.k[pixel]) atomicMin(row.k[pixel], key);
 }
 

@@ -1,5 +1,5 @@
 // Screen-binned order, the locality pass before pass 1: a counting sort of the particles into
-// bins_x x bins_x tiles of the image (at most kScreenBins) by projected centre. Pass 1 then reads
+// bins_x x bins_y tiles of the image (at most kScreenBins) by projected centre. Pass 1 then reads
 // them bin by bin, so its key reads and atomics stay within one bin's few hundred kilobytes of keys
 // (in cache) instead of scattering over a key image larger than the cache. screen_bins_count.comp
 // tallies the bins, bin_scan.comp turns tallies into starts, screen_bins_scatter.comp writes each
@@ -17,7 +17,7 @@ layout(local_size_x = 256) in;
 
 shared uint local_count[kScreenBins];
 
-uint bin_count() { return pc.params.bins_x * pc.params.bins_x; }
+uint bin_count() { return pc.params.bins_x * pc.params.bins_y; }
 
 // The bin of particle `index`: where its centre projects, clamped to the image. Particles the
 // passes will skip or cull (invalid, centre not in front of the eye) go to bin 0.
@@ -30,8 +30,9 @@ uint screen_bin(uint index) {
   vec2 ndc = c.xy / (c.z * vec2(p.tan_x, p.tan_y));
   vec2 pixel = vec2((ndc.x + 1.0) * 0.5 * float(p.width), (1.0 - ndc.y) * 0.5 * float(p.height));
   // Clamped again as integers: a NaN (overflowing coordinates) converts to an unknown uint.
-  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(p.bins_x - 1u));
-  return min(uint(bin.y), p.bins_x - 1u) * p.bins_x + min(uint(bin.x), p.bins_x - 1u);
+  uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
+  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(last));
+  return min(uint(bin.y), last.y) * p.bins_x + min(uint(bin.x), last.x);
 }
 
 // Tallies this workgroup's particles (from `first` on) in local_count; a thread's k-th particle

@@ -132,12 +132,19 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
     for (ColorBy by : {ColorBy::Scalar, ColorBy::Id}) {
       r.style.color_by = by;
       RasterOptions off_options{.screen_bins = ScreenBins::Off, .large_threshold = 16};
-      RasterOptions on_options{.screen_bins = ScreenBins::On, .large_threshold = 16};
+      RasterOptions on_options{
+          .screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On, .large_threshold = 16};
+      RasterOptions global_options = on_options;
+      global_options.shared_tiles = SharedTiles::Off;
       Frame off = ComputeRasterizer(context(), off_options).render(p, r);
       Frame on = ComputeRasterizer(context(), on_options).render(p, r);
+      Frame global = ComputeRasterizer(context(), global_options).render(p, r);
       EXPECT_FALSE(off.screen_binned);
-      EXPECT_TRUE(on.screen_binned);
+      EXPECT_TRUE(on.screen_binned && global.screen_binned);
+      EXPECT_EQ(on.shared_tiles, context().info().shared_int64_atomics);
+      EXPECT_FALSE(global.shared_tiles);
       expect_same_frame(on, off);
+      expect_same_frame(global, off);
       EXPECT_EQ(on.counts.skipped, 2u);
       EXPECT_GT(on.counts.large, 0u);
     }
@@ -155,7 +162,8 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
   // Any bin count from one to the most gives the same image; 0 and more are refused.
   Frame reference = ComputeRasterizer(context(), {.screen_bins = ScreenBins::Off}).render(p, r);
   for (uint32_t bins_x : {1u, 7u, 16u, glsl::kMaxScreenBinsX}) {
-    RasterOptions options{.screen_bins = ScreenBins::On, .screen_bins_x = bins_x};
+    RasterOptions options{
+        .screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::Off, .screen_bins_x = bins_x};
     SCOPED_TRACE(testing::Message() << bins_x << " bins across");
     expect_same_frame(ComputeRasterizer(context(), options).render(p, r), reference);
   }
@@ -163,10 +171,49 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
     EXPECT_THROW(ComputeRasterizer(context(), {.screen_bins_x = bins_x}), UsageError);
 }
 
+// Shared key tiles: a bin's segments of kSegmentParticles each merge into the same keys, and
+// spheres crossing the 64-pixel bin edges draw their outside pixels straight into the key image.
+// Crowding every particle into a few bins gives bins of several segments.
+TEST_F(ComputeRasterizerTest, SharedTilesGiveTheSameImage) {
+  if (!context().info().shared_int64_atomics) GTEST_SKIP() << "no 64-bit shared atomics";
+  Particles p = random_particles(40009, 11);
+  for (uint64_t i = 0; i < p.size(); i += 2) {  // half of them in one corner
+    p.spheres[i].x = 0.05 + 0.1 * (p.spheres[i].x - 0.5) * 0.2;
+    p.spheres[i].y = 0.05 + 0.1 * (p.spheres[i].y - 0.5) * 0.2;
+  }
+  p.spheres[1].radius = std::nan("");
+  p.spheres[3] = {0.5, 0.5, 0.5, 0.12};  // a footprint for the large pass
+  FrameRequest r = full_request(p, 301, 197, View::Front);
+  r.want_depth = r.want_ids = true;
+  const RasterOptions tiles{.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    Frame off = ComputeRasterizer(context(), {.screen_bins = ScreenBins::Off}).render(p, r);
+    Frame on = ComputeRasterizer(context(), tiles).render(p, r);
+    EXPECT_TRUE(on.shared_tiles);
+    expect_same_frame(on, off);
+    EXPECT_EQ(on.counts.skipped, 1u);
+  }
+  Scene s{"shared_tiles", p, full_request(p, 160, 130, View::Iso)};
+  EXPECT_TRUE(check_scene(s, tiles).shared_tiles);
+  // Auto draws in tiles on GPUs only.
+  const bool gpu = context().info().type != VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(ComputeRasterizer(context(), {.screen_bins = ScreenBins::On}).render(p, r).shared_tiles,
+            gpu);
+  EXPECT_THROW(parse_shared_tiles("yes"), UsageError);
+  // Up to kScreenBins bins of 64 x 64 pixels: 4096 x 4096 and 8192 x 2048 fit, bigger does not
+  // (then the bins draw straight into the key image).
+  EXPECT_TRUE(shared_tiles_fit(1, 1));
+  EXPECT_TRUE(shared_tiles_fit(4096, 4096));
+  EXPECT_TRUE(shared_tiles_fit(8192, 2048));
+  EXPECT_FALSE(shared_tiles_fit(4097, 4096));
+  EXPECT_FALSE(shared_tiles_fit(UINT32_MAX, 1));
+}
+
 // More particles than one buffer holds go up in chunks rendered in turn into the same keys:
-// same image, IDs and counters as one buffer, with and without screen bins and global IDs, and
-// again after a smaller upload reuses the buffers. (The graphics renderer's twin of this test
-// is in test_graphics_renderer.cpp, whose lavapipe pipelines need leak checks off.)
+// same image, IDs and counters as one buffer, with and without screen bins (and shared tiles) and
+// global IDs, and again after a smaller upload reuses the buffers. (The graphics renderer's twin of
+// this test is in test_graphics_renderer.cpp, whose lavapipe pipelines need leak checks off.)
 TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   Particles p = random_particles(10007, 9);
   p.spheres[3].radius = std::nan("");
@@ -176,8 +223,10 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   for (bool global_ids : {false, true}) {
     if (global_ids)
       for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 1);
-    for (ScreenBins bins : {ScreenBins::Off, ScreenBins::On}) {
-      RasterOptions whole{.screen_bins = bins, .large_threshold = 16};
+    for (auto [bins, tiles] : {std::pair{ScreenBins::Off, SharedTiles::Off},
+                               {ScreenBins::On, SharedTiles::Off},
+                               {ScreenBins::On, SharedTiles::On}}) {
+      RasterOptions whole{.screen_bins = bins, .shared_tiles = tiles, .large_threshold = 16};
       RasterOptions chunked = whole;
       chunked.chunk_particles = 1000;
       ComputeRasterizer chunked_rasterizer(context(), chunked);

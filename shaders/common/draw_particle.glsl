@@ -1,0 +1,67 @@
+// Pass 1's work for one particle, shared by the one-thread-per-particle pass (rasterize_small.comp)
+// and the shared-tile pass (rasterize_tiles.comp): skips invalid particles, draws sub-pixel ones
+// as one-pixel splats in fast quality, culls those that cover no pixel center, draws footprints of
+// up to large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as
+// work items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over
+// hundreds of workgroups. If the item list is full the particle goes to the whole-particle list
+// instead (one workgroup for all its pixels). Called in uniform control flow (it counts per
+// subgroup); `slot` is the particle's place in pass 1's order.
+#ifndef VKI_DRAW_PARTICLE_GLSL
+#define VKI_DRAW_PARTICLE_GLSL
+
+#extension GL_KHR_shader_subgroup_ballot : require
+
+#include "raster.glsl"
+
+void draw_particle(uint slot, bool in_range) {
+  RasterParams p = pc.params;
+  // The particle: the slot's own, or in screen-binned order the one sorted there
+  // (common/screen_bins.glsl).
+  uint index = in_range && p.order != 0ul ? Order(p.order).v[slot] : slot;
+  vec4 sphere = in_range ? Spheres(p.spheres).s[index] : vec4(0.0);
+  bool valid = in_range && sphere_valid(sphere);
+  vec3 c;
+  ivec4 box;
+  bool splatted = false, drawn = false;
+  bool splat_done =
+      valid && p.splat_below > 0.0 && splat(camera_center(sphere), sphere.w, index, splatted);
+  if (splat_done) {
+    drawn = splatted;
+  } else if (valid) {
+    drawn = sphere_footprint(sphere, c, box);
+  }
+  uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
+  bool large = area > p.large_threshold;
+
+  // Count per subgroup, one atomic each, while control flow is still uniform.
+  uint skipped = subgroupBallotBitCount(subgroupBallot(in_range && !valid));
+  uint culled = subgroupBallotBitCount(subgroupBallot(valid && !drawn));
+  uint larges = subgroupBallotBitCount(subgroupBallot(large));
+  uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
+  if (subgroupElect()) {
+    RasterCounters counters = counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID);
+    if (skipped > 0u) atomicAdd(counters.skipped, skipped);
+    if (culled > 0u) atomicAdd(counters.culled, culled);
+    if (larges > 0u) atomicAdd(counters.large, larges);
+    if (splats > 0u) atomicAdd(counters.splats, splats);
+  }
+
+  if (!drawn || splat_done) return;
+  if (large) {
+    uvec2 tiles = footprint_tiles(box);
+    uint items = (tiles.x * tiles.y + kTilesPerItem - 1u) / kTilesPerItem;
+    LargeTiles work = LargeTiles(p.large_tiles);
+    uint first = atomicAdd(work.count, items);
+    if (first + items <= p.large_tile_capacity && first + items >= first) {
+      for (uint k = 0u; k < items; ++k) work.item[first + k] = uvec2(index, k * kTilesPerItem);
+    } else {
+      LargeList list = LargeList(p.large_list);
+      list.index[atomicAdd(list.count, 1u)] = index;
+    }
+    return;
+  }
+  for (int j = box.y; j <= box.w; ++j)
+    for (int i = box.x; i <= box.z; ++i) raster_pixel(i, j, c, sphere.w, index);
+}
+
+#endif
