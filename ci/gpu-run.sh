@@ -24,7 +24,7 @@ if [[ $stages == *" tests "* ]]; then
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     > "$out/ctest.txt" 2>&1
   tail -30 "$out/ctest.txt"
-  OUT="$out" BUILD="$B" bash ci/gpu-suite.sh
+  OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
 fi
 if [[ $stages == *" render "* ]]; then
   echo "== renderer table"

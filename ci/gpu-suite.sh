@@ -18,9 +18,12 @@ export VKINSITU_VALIDATION=1
 status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
 
-echo "== ctest -L gpu"
-ctest --test-dir "$build" -L gpu --output-on-failure --timeout 300 2>&1 | tee "$out/gpu_ctest.txt" | tail -30
-[ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+# gpu-run.sh has just run the whole suite, these tests included: GPU_CTEST=0 skips step 1.
+if [ "${GPU_CTEST:-1}" != 0 ]; then
+  echo "== ctest -L gpu"
+  ctest --test-dir "$build" -L gpu --output-on-failure --timeout 300 2>&1 | tee "$out/gpu_ctest.txt" | tail -30
+  [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+fi
 
 sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
 for tool in memcheck racecheck synccheck; do
