@@ -115,7 +115,7 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--shared-tiles", f->shared_tiles,
                   "auto | on | off: binned frames draw in 64x64-pixel key tiles in shared memory "
-                  "(auto: on GPUs)")
+                  "(auto: off)")
       ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")

@@ -94,9 +94,8 @@ SharedTiles parse_shared_tiles(const std::string& text) {
 }
 
 bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
-  if (!tile_pass_ || !shared_tiles_fit(request.width, request.height)) return false;
-  if (options_.shared_tiles != SharedTiles::Auto) return options_.shared_tiles == SharedTiles::On;
-  return context_.info().type != VK_PHYSICAL_DEVICE_TYPE_CPU;
+  return tile_pass_ && options_.shared_tiles == SharedTiles::On &&
+         shared_tiles_fit(request.width, request.height);
 }
 
 // Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per

@@ -45,8 +45,9 @@ struct RasterOptions {
   ScreenBins screen_bins = ScreenBins::Auto;
   // Whether binned frames draw pass 1 in shared key tiles, where the device (64-bit shared
   // atomics, 32 KiB of shared memory) and the image size allow; otherwise in screen_bins_x x
-  // screen_bins_x bins straight into the key image. Auto: on GPUs, not on CPU devices
-  // (lavapipe), whose shared memory is ordinary memory (measured, docs/performance.md).
+  // screen_bins_x bins straight into the key image. Auto is off until a GPU measures them
+  // faster (docs/performance.md): on a CPU device (lavapipe), whose shared memory is ordinary
+  // memory, they measured 2x slower.
   SharedTiles shared_tiles = SharedTiles::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it

@@ -196,10 +196,9 @@ TEST_F(ComputeRasterizerTest, SharedTilesGiveTheSameImage) {
   }
   Scene s{"shared_tiles", p, full_request(p, 160, 130, View::Iso)};
   EXPECT_TRUE(check_scene(s, tiles).shared_tiles);
-  // Auto draws in tiles on GPUs only.
-  const bool gpu = context().info().type != VK_PHYSICAL_DEVICE_TYPE_CPU;
-  EXPECT_EQ(ComputeRasterizer(context(), {.screen_bins = ScreenBins::On}).render(p, r).shared_tiles,
-            gpu);
+  // Auto leaves them off (docs/performance.md).
+  EXPECT_FALSE(
+      ComputeRasterizer(context(), {.screen_bins = ScreenBins::On}).render(p, r).shared_tiles);
   EXPECT_THROW(parse_shared_tiles("yes"), UsageError);
   // Up to kScreenBins bins of 64 x 64 pixels: 4096 x 4096 and 8192 x 2048 fit, bigger does not
   // (then the bins draw straight into the key image).
