@@ -104,6 +104,16 @@ uint64_t ComputeRasterizer::segment_capacity(uint64_t particles) const {
   return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
+// Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
+// each of 1024 to 16384 particles, so that the shared tallies save the most global atomics
+// where there are most particles (of 4096 bins, 4096 random particles touch ~2600 and 16384
+// touch ~4000: 2.6x fewer global atomics per particle).
+uint32_t bin_group_particles(uint64_t particles) {
+  constexpr uint64_t kGroups = 2048, kLeast = 1024, kMost = 16384;
+  const uint64_t wanted = (particles + kGroups - 1) / kGroups;
+  return static_cast<uint32_t>(std::clamp((wanted + 255) / 256 * 256, kLeast, kMost));
+}
+
 // By default, room for 16 screens' worth of tiles (at least 16384 items). Past that the
 // whole-particle list takes over, which is still correct, only less evenly spread.
 uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) const {
@@ -259,8 +269,8 @@ void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, uint64_
 
 // The counting sort of shaders/common/screen_bins.glsl: tally, scan, scatter.
 void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count) {
-  constexpr uint64_t kPerGroup = uint64_t{256} * glsl::kBinnedPerThread;
-  const vk::Grid grid = vk::grid_for((count + kPerGroup - 1) / kPerGroup,
+  const uint64_t per_group = bin_group_particles(count);
+  const vk::Grid grid = vk::grid_for((count + per_group - 1) / per_group,
                                      context_.info().max_compute_work_group_count[0]);
   bin_count_pass_.dispatch(cb, &params, grid.x, grid.y);
   vk::compute_to_compute_barrier(cb);
@@ -376,6 +386,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.scalars = request.style.color_by == ColorBy::Scalar ? chunk.scalars : 0;
     p.ids = chunk.ids;
     p.count = static_cast<uint32_t>(chunk.count);
+    p.bin_group_particles = bin_group_particles(chunk.count);
     p.first_index = static_cast<uint32_t>(chunk.first);
     std::memcpy(static_cast<std::byte*>(params_.mapped()) + c * sizeof p, &p, sizeof p);
   }

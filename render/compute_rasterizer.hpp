@@ -36,6 +36,9 @@ constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
 enum class SharedTiles { Auto, On, Off };
 SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles auto|on|off`
 
+// Particles per workgroup of the screen-binning passes (a multiple of 256).
+uint32_t bin_group_particles(uint64_t particles);
+
 // Whether a binned frame of this size can draw pass 1 in shared key tiles: its bins of
 // kBinTileSide x kBinTileSide pixels number at most kScreenBins (images up to 16.7 Mpixels).
 bool shared_tiles_fit(uint32_t width, uint32_t height);

@@ -5,8 +5,8 @@
 #include "common/screen_bins.glsl"
 
 void main() {
-  uint first, bins[kBinnedPerThread], ranks[kBinnedPerThread];
-  tally_bins(false, first, bins, ranks);
+  uint first, count;
+  tally_bins(false, first, count);
   ScreenBins totals = ScreenBins(pc.params.bins);
   for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)
     if (local_count[b] != 0u) atomicAdd(totals.count[b], local_count[b]);

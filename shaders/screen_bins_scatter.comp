@@ -5,17 +5,17 @@
 
 #include "common/screen_bins.glsl"
 
-shared uint local_start[kScreenBins];
-
 void main() {
-  uint first, bins[kBinnedPerThread], ranks[kBinnedPerThread];
-  tally_bins(true, first, bins, ranks);
+  uint first, count;
+  tally_bins(true, first, count);
+  // The tallies become this workgroup's next free slot in each bin.
   ScreenBins totals = ScreenBins(pc.params.bins);
   for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)
-    if (local_count[b] != 0u) local_start[b] = atomicAdd(totals.cursor[b], local_count[b]);
+    if (local_count[b] != 0u) local_count[b] = atomicAdd(totals.cursor[b], local_count[b]);
   barrier();
   Order order = Order(pc.params.order);
-  for (uint k = 0u; k < kBinnedPerThread; ++k)
-    if (bins[k] < kScreenBins)
-      order.v[local_start[bins[k]] + ranks[k]] = first + k * 256u + gl_LocalInvocationID.x;
+  for (uint offset = gl_LocalInvocationID.x; offset < count; offset += 256u) {
+    uint bin = BinOf(pc.params.bin_of).v[first + offset];
+    order.v[atomicAdd(local_count[bin], 1u)] = first + offset;
+  }
 }

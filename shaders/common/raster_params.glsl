@@ -41,14 +41,14 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   float pixels_per_tan;      // height / (2 tan_y): projected size in pixels at distance 1
   uint bin_width;            // pixels across one screen bin (bins_x across the image)
   uint bin_height;
-  uint bins_x;        // screen bins across the image
-  uint first_index;   // the particle index of this chunk's first sphere (its ID when
-                      // `ids` is 0): buffers of more particles than one allocation holds
-                      // are rendered chunk by chunk
-  uint64_t bin_of;    // uint screen bin per particle (binning passes), or 0
-  uint64_t segments;  // BinSegments: pass 1 in shared key tiles (rasterize_tiles.comp), or 0
-  uint bins_y;        // screen bins down the image; bins_x * bins_y <= kScreenBins
-  uint pad;
+  uint bins_x;               // screen bins across the image
+  uint first_index;          // the particle index of this chunk's first sphere (its ID when
+                             // `ids` is 0): buffers of more particles than one allocation holds
+                             // are rendered chunk by chunk
+  uint64_t bin_of;           // uint screen bin per particle (binning passes), or 0
+  uint64_t segments;         // BinSegments: pass 1 in shared key tiles (rasterize_tiles.comp), or 0
+  uint bins_y;               // screen bins down the image; bins_x * bins_y <= kScreenBins
+  uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
 };
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
@@ -72,11 +72,9 @@ const uint kTilesPerItem = 16u;
 const uint kCounterSlots = 64u;
 
 // Screen-binned order (screen_bins.glsl): up to kScreenBins bins over the image (at most
-// kMaxScreenBinsX x kMaxScreenBinsX when square), kBinnedPerThread particles per thread of its
-// 256-thread workgroups.
+// kMaxScreenBinsX x kMaxScreenBinsX when square), bin_group_particles per 256-thread workgroup.
 const uint kMaxScreenBinsX = 64u;
 const uint kScreenBins = kMaxScreenBinsX * kMaxScreenBinsX;  // the most bins, and the buffers' size
-const uint kBinnedPerThread = 16u;
 
 // Shared key tiles (rasterize_tiles.comp): bins of kBinTileSide x kBinTileSide pixels, whose keys
 // (32 KiB) a workgroup holds in shared memory while it draws up to kSegmentParticles of the

@@ -6,8 +6,9 @@
 // particle's index at its bin's cursor. The order within a bin is whatever the atomics give; the
 // keys' min does not depend on it, so the image is the same bit for bit.
 //
-// Each workgroup takes 256 * kBinnedPerThread consecutive particles and tallies them in shared
-// memory first, so global atomics are one per bin per workgroup rather than one per particle.
+// Each workgroup takes bin_group_particles consecutive particles and tallies them in shared
+// memory first, so global atomics are one per bin per workgroup rather than one per particle:
+// the host gives the workgroups more particles when there are many (and bins to match).
 #ifndef VKI_SCREEN_BINS_GLSL
 #define VKI_SCREEN_BINS_GLSL
 
@@ -35,31 +36,30 @@ uint screen_bin(uint index) {
   return min(uint(bin.y), last.y) * p.bins_x + min(uint(bin.x), last.x);
 }
 
-// Tallies this workgroup's particles (from `first` on) in local_count; a thread's k-th particle
-// lies in bins[k] (kScreenBins past the end) at rank ranks[k] of the workgroup's tally there.
-// The count pass projects the particles and stores their bins in BinOf; the scatter pass reads
-// them back, so both passes agree on every bin however each pipeline's float maths compiled
-// (and the scatter reads 4 bytes a particle instead of 16).
-void tally_bins(bool stored, out uint first, out uint bins[kBinnedPerThread],
-                out uint ranks[kBinnedPerThread]) {
+// Tallies this workgroup's particles, [first, first + count), in local_count. The count pass
+// projects the particles and stores their bins in BinOf; the scatter pass reads them back, so
+// both passes agree on every bin however each pipeline's float maths compiled (and the scatter
+// reads 4 bytes a particle instead of 16).
+void tally_bins(bool stored, out uint first, out uint count) {
   uint lane = gl_LocalInvocationID.x;
   for (uint b = lane; b < bin_count(); b += 256u) local_count[b] = 0u;
   barrier();
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  first = group * (256u * kBinnedPerThread);  // no overflow past 2^32 near the end:
-  // the grid may round up to a few groups past the particles, which then take none.
-  uint left = first < pc.params.count ? pc.params.count - first : 0u;
-  for (uint k = 0u; k < kBinnedPerThread; ++k) {
-    uint offset = k * 256u + lane;
-    if (offset >= left) {
-      bins[k] = kScreenBins;
-    } else if (stored) {
-      bins[k] = BinOf(pc.params.bin_of).v[first + offset];
+  uint total = pc.params.count, per_group = pc.params.bin_group_particles;
+  // The grid may round up to groups past the particles, which take none (and whose first
+  // particle would overflow 32 bits near 2^32 particles).
+  uint groups = total / per_group + (total % per_group != 0u ? 1u : 0u);
+  first = group < groups ? group * per_group : 0u;
+  count = group < groups ? min(per_group, total - first) : 0u;
+  for (uint offset = lane; offset < count; offset += 256u) {
+    uint bin;
+    if (stored) {
+      bin = BinOf(pc.params.bin_of).v[first + offset];
     } else {
-      bins[k] = screen_bin(first + offset);
-      BinOf(pc.params.bin_of).v[first + offset] = bins[k];
+      bin = screen_bin(first + offset);
+      BinOf(pc.params.bin_of).v[first + offset] = bin;
     }
-    ranks[k] = bins[k] < kScreenBins ? atomicAdd(local_count[bins[k]], 1u) : 0u;
+    atomicAdd(local_count[bin], 1u);
   }
   barrier();
 }

@@ -209,6 +209,30 @@ TEST_F(ComputeRasterizerTest, SharedTilesGiveTheSameImage) {
   EXPECT_FALSE(shared_tiles_fit(UINT32_MAX, 1));
 }
 
+// Past two million particles the binning workgroups take more than 1024 each (up to 16384):
+// the same image as without bins, with and without shared tiles.
+TEST_F(ComputeRasterizerTest, BigBinningGroupsGiveTheSameImage) {
+  EXPECT_EQ(bin_group_particles(1), 1024u);
+  EXPECT_EQ(bin_group_particles(2048 * 1024), 1024u);
+  EXPECT_EQ(bin_group_particles(2048 * 1024 + 1), 1280u);
+  EXPECT_EQ(bin_group_particles(100000000), 16384u);
+  EXPECT_EQ(bin_group_particles(UINT32_MAX - 1), 16384u);
+  Particles p = random_particles(3000017, 13);
+  for (Sphere& s : p.spheres) s.radius *= 0.1;
+  p.spheres[17].z = std::nan("");
+  ASSERT_EQ(bin_group_particles(p.size()), 1536u);
+  FrameRequest r = full_request(p, 150, 110, View::Iso);
+  r.want_ids = true;
+  Frame off = ComputeRasterizer(context(), {.screen_bins = ScreenBins::Off}).render(p, r);
+  for (SharedTiles tiles : {SharedTiles::Off, SharedTiles::On}) {
+    Frame on = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On, .shared_tiles = tiles})
+                   .render(p, r);
+    EXPECT_TRUE(on.screen_binned);
+    expect_same_frame(on, off);
+    EXPECT_EQ(on.counts.skipped, 1u);
+  }
+}
+
 // More particles than one buffer holds go up in chunks rendered in turn into the same keys:
 // same image, IDs and counters as one buffer, with and without screen bins (and shared tiles) and
 // global IDs, and again after a smaller upload reuses the buffers. (The graphics renderer's twin of
