@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   libgtest-dev
   python3 python3-matplotlib
+  ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do
