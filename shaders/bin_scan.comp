@@ -12,6 +12,11 @@ layout(local_size_x = 256) in;
 const uint kPerLane = kScreenBins / 256u;
 shared uint sums[256];
 
+// Segments of a bin of `count` particles (no overflow for counts near 2^32).
+uint segments_of(uint count) {
+  return count / kSegmentParticles + (count % kSegmentParticles != 0u ? 1u : 0u);
+}
+
 // The sum of `value` over the lanes before this one.
 uint exclusive_scan(uint value) {
   uint lane = gl_LocalInvocationID.x;
@@ -35,7 +40,7 @@ void main() {
   for (uint j = 0u; j < kPerLane; ++j) {
     counts[j] = bins.count[lane * kPerLane + j];
     total += counts[j];
-    segments += (counts[j] + kSegmentParticles - 1u) / kSegmentParticles;
+    segments += segments_of(counts[j]);
   }
   uint start = exclusive_scan(total), starts[kPerLane];
   for (uint j = 0u; j < kPerLane; ++j) {
@@ -47,8 +52,11 @@ void main() {
   BinSegments list = BinSegments(p.segments);
   uint slot = exclusive_scan(segments);
   if (lane == 255u) list.count = slot + segments;
-  for (uint j = 0u; j < kPerLane; ++j)
-    for (uint first = 0u; first < counts[j]; first += kSegmentParticles)
+  for (uint j = 0u; j < kPerLane; ++j) {
+    for (uint k = 0u; k < segments_of(counts[j]); ++k) {
+      uint first = k * kSegmentParticles;
       list.item[slot++] = uvec4(lane * kPerLane + j, starts[j] + first,
                                 min(kSegmentParticles, counts[j] - first), 0u);
+    }
+  }
 }

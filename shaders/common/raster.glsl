@@ -169,8 +169,10 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
   }
   uint64_t key = depth | payload;
 #ifdef VKI_SHARED_TILE
+  // No second plain read here: shared atomics are cheap, and a read racing them need not see
+  // all 64 bits of one value (the depth test above is safe either way: depths only decrease).
   if (local >= 0) {
-    if (key < tile_keys[local]) atomicMin(tile_keys[local], key);
+    atomicMin(tile_keys[local], key);
     return;
   }
 #endif
