@@ -35,6 +35,21 @@ void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::Memor
   if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
 }
 
+// Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per
+// kSegmentParticles particles.
+uint64_t segment_capacity(uint64_t particles) {
+  return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
+}
+
+// `flag auto|on|off` into an enum with those three values.
+template <class Choice>
+Choice parse_auto_on_off(const std::string& text, const char* flag) {
+  if (text == "auto") return Choice::Auto;
+  if (text == "on") return Choice::On;
+  if (text == "off") return Choice::Off;
+  throw UsageError(std::string(flag) + ": expected auto, on or off, got '" + text + "'");
+}
+
 }  // namespace
 
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
@@ -74,10 +89,7 @@ Renderer parse_renderer(const std::string& text) {
 }
 
 ScreenBins parse_screen_bins(const std::string& text) {
-  if (text == "auto") return ScreenBins::Auto;
-  if (text == "on") return ScreenBins::On;
-  if (text == "off") return ScreenBins::Off;
-  throw UsageError("--screen-bins: expected auto, on or off, got '" + text + "'");
+  return parse_auto_on_off<ScreenBins>(text, "--screen-bins");
 }
 
 bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
@@ -87,21 +99,12 @@ bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
 }
 
 SharedTiles parse_shared_tiles(const std::string& text) {
-  if (text == "auto") return SharedTiles::Auto;
-  if (text == "on") return SharedTiles::On;
-  if (text == "off") return SharedTiles::Off;
-  throw UsageError("--shared-tiles: expected auto, on or off, got '" + text + "'");
+  return parse_auto_on_off<SharedTiles>(text, "--shared-tiles");
 }
 
 bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
   return tile_pass_ && options_.shared_tiles == SharedTiles::On &&
          shared_tiles_fit(request.width, request.height);
-}
-
-// Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per
-// kSegmentParticles particles.
-uint64_t ComputeRasterizer::segment_capacity(uint64_t particles) const {
-  return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),

@@ -113,7 +113,6 @@ class ComputeRasterizer {
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
-  uint64_t segment_capacity(uint64_t particles) const;
   uint32_t large_tile_capacity(const FrameRequest& request) const;
 
   vk::Context& context_;
