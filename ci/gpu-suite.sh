@@ -31,9 +31,22 @@ for tool in memcheck racecheck synccheck; do
     echo "== compute-sanitizer --tool $tool $test"
     # The 1000-frame loop is the same code 1000 times: under the sanitizer one frame is enough.
     filter=$([ "$test" = test_cuda_interop ] && echo "--gtest_filter=-*Thousand*" || echo "")
-    "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" $filter \
-      > "$out/sanitizer_${tool}_${test}.txt" 2>&1 || status=1
-    tail -3 "$out/sanitizer_${tool}_${test}.txt"
+    log="$out/sanitizer_${tool}_${test}.txt"
+    if ! "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" $filter \
+      > "$log" 2>&1; then
+      status=1
+      # Name the test case: run each one alone under the same tool.
+      for case in $("$build/tests/gpu/$test" --gtest_list_tests $filter |
+        awk '/^[^ ]/ {suite=$1} /^  / {print suite $1}'); do
+        "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" \
+          --gtest_filter="$case" > "$log.case" 2>&1 || {
+          echo "   $tool fails alone: $case"
+          grep -m 3 -E "Error|Race|hazard" "$log.case"
+        }
+      done
+      rm -f "$log.case"
+    fi
+    tail -3 "$log"
   done
 done
 
