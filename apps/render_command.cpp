@@ -117,6 +117,10 @@ Run add_render_command(CLI::App& app) {
                   "auto | on | off: binned frames draw in 64x64-pixel key tiles in shared memory "
                   "(auto: off)")
       ->capture_default_str();
+  cmd->add_option("--deferred-shading", f->deferred_shading,
+                  "auto | on | off: pass 1 writes particle indices, shaded once per pixel after "
+                  "(auto: on CPU devices)")
+      ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")
       ->capture_default_str();

@@ -54,7 +54,8 @@ void check_outputs(const RenderFlags& f) {
 RasterOptions raster_options(const RenderFlags& f) {
   return {.renderer = parse_renderer(f.renderer),
           .screen_bins = parse_screen_bins(f.screen_bins),
-          .shared_tiles = parse_shared_tiles(f.shared_tiles)};
+          .shared_tiles = parse_shared_tiles(f.shared_tiles),
+          .deferred_shading = parse_deferred_shading(f.deferred_shading)};
 }
 
 FrameRequest make_request(const RenderFlags& f, const Particles& particles, const Bounds& bounds) {
@@ -118,6 +119,7 @@ nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::
         {"splats", c.splats}}},
       {"screen_binned", frame.screen_binned},
       {"shared_tiles", frame.shared_tiles},
+      {"deferred_shading", frame.deferred_shading},
       {"timings_ms",
        {{"load", load_ms},
         {"upload", frame.timings.upload_ms},

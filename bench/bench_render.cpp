@@ -3,6 +3,7 @@
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
+//                [--deferred-shading auto|on|off]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
+  std::string deferred_shading = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -53,6 +55,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--shared-tiles", shared_tiles,
                  "auto | on | off (binned frames draw in shared key tiles where they fit)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--deferred-shading", deferred_shading,
+                 "auto | on | off (shade once per pixel after pass 1; auto: on CPU devices)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
@@ -84,22 +90,25 @@ int main(int argc, char** argv) {
     options.screen_bins = vki::parse_screen_bins(screen_bins);
     options.screen_bins_x = bins_x;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
+    options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
-    std::vector<double> upload, render, binning, resolve, readback, total;
+    std::vector<double> upload, render, binning, shading, resolve, readback, total;
     vki::FrameCounts counts;
-    bool binned = false, tiles = false;
+    bool binned = false, tiles = false, deferred = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
       render.push_back(f.timings.render_ms.value_or(0));
       binning.push_back(f.timings.binning_ms.value_or(0));
+      shading.push_back(f.timings.shading_ms.value_or(0));
       resolve.push_back(f.timings.resolve_ms.value_or(0));
       readback.push_back(f.timings.readback_ms);
       total.push_back(f.timings.total_ms);
       counts = f.counts;
       binned = f.screen_binned;
       tiles = f.shared_tiles;
+      deferred = f.deferred_shading;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -114,6 +123,7 @@ int main(int argc, char** argv) {
         {"large_threshold", large_threshold},
         {"screen_binned", binned},
         {"shared_tiles", tiles},
+        {"deferred_shading", deferred},
         {"screen_bins_x", bins_x},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
@@ -122,6 +132,7 @@ int main(int argc, char** argv) {
          {{"upload", median(upload)},
           {"render", median(render)},
           {"binning", median(binning)},
+          {"shading", median(shading)},
           {"resolve", median(resolve)},
           {"readback", median(readback)},
           {"total", median(total)}}},

@@ -29,19 +29,22 @@ fi
 if [[ $stages == *" render "* ]]; then
   echo "== renderer table"
   # The 100M rows first: the target, and what a short call must not miss.
-  for args in "--screen-bins off" "" "--shared-tiles on" "--screen-bins-x 64" "--screen-bins-x 16" \
+  for args in "--screen-bins off" "" "--shared-tiles on" "--deferred-shading on" \
+    "--shared-tiles on --deferred-shading on" "--screen-bins-x 64" "--screen-bins-x 16" \
     "--order morton --screen-bins off" "--order morton" "--order morton --shared-tiles on"; do
     # shellcheck disable=SC2086
     "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 5 |
       tee -a "$out/bench.jsonl"
   done
-  for args in "random:6000000" "random:6000000 --screen-bins on" "random:6000000 --order morton" \
+  for args in "random:6000000" "random:6000000 --deferred-shading on" \
+    "random:6000000 --screen-bins on" "random:6000000 --order morton" \
     "random:6000000 --quality fast --splat-below 2" "random:6000000 --renderer graphics" \
     "random:1000000" "random:1000000 --renderer graphics" "random:1000 --size 4096x4096" \
     "random:1000 --size 4096x4096 --large-threshold 1073741824" \
     "random:1000 --size 4096x4096 --renderer graphics" \
     "random:6000000 --size 4096x4096 --screen-bins off" "random:6000000 --size 4096x4096" \
-    "random:6000000 --size 4096x4096 --shared-tiles on" "random:6000000 --size 8192x2048" \
+    "random:6000000 --size 4096x4096 --shared-tiles on" \
+    "random:6000000 --size 4096x4096 --deferred-shading on" "random:6000000 --size 8192x2048" \
     "random:6000000 --size 8192x2048 --shared-tiles on"; do
     # shellcheck disable=SC2086  # the arguments are split on purpose
     "$B/bench/bench_render" --particles $args --repeat 15 | tee -a "$out/bench.jsonl"

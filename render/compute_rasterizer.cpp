@@ -22,8 +22,10 @@ struct DecodePush {
 };
 
 static_assert(sizeof(glsl::RasterCounters) == 16, "counter_slot() in raster.glsl strides 16 bytes");
+static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
+              "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kDecodeGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
 
 template <class T>
 std::span<const std::byte> bytes_of(const std::vector<T>& v) {
@@ -41,6 +43,11 @@ uint64_t segment_capacity(uint64_t particles) {
   return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
+bool use_deferred_shading(DeferredShading choice, const vk::DeviceInfo& info) {
+  if (choice != DeferredShading::Auto) return choice == DeferredShading::On;
+  return info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+}
+
 // `flag auto|on|off` into an enum with those three values.
 template <class Choice>
 Choice parse_auto_on_off(const std::string& text, const char* flag) {
@@ -55,8 +62,10 @@ Choice parse_auto_on_off(const std::string& text, const char* flag) {
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
     : context_(context),
       options_(options),
-      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t))),
-      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t))),
+      deferred_(use_deferred_shading(options.deferred_shading, context.info())),
+      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), {!deferred_})),
+      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), {!deferred_})),
+      shade_pass_(context.pipeline(shaders::shade(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
       bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
@@ -73,7 +82,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   const vk::DeviceInfo& info = context.info();
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
-    tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t));
+    tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), {!deferred_});
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -105,6 +114,10 @@ SharedTiles parse_shared_tiles(const std::string& text) {
 bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
   return tile_pass_ && options_.shared_tiles == SharedTiles::On &&
          shared_tiles_fit(request.width, request.height);
+}
+
+DeferredShading parse_deferred_shading(const std::string& text) {
+  return parse_auto_on_off<DeferredShading>(text, "--deferred-shading");
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -346,7 +359,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.forward = glm::vec3(basis.forward);
   p.width = request.width;
   p.height = request.height;
-  p.payload = static_cast<uint32_t>(payload);
+  const bool deferred = payload == Payload::Color && deferred_;
+  p.payload = deferred ? glsl::kPayloadIndex : static_cast<uint32_t>(payload);
+  p.chunks = static_cast<uint32_t>(chunks_.size());
   p.shading = static_cast<uint32_t>(request.style.shading);
   p.color_by = static_cast<uint32_t>(request.style.color_by);
   p.uniform_rgba = request.style.uniform_rgba;
@@ -382,6 +397,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   frame.screen_binned = binned;
   frame.shared_tiles = tiles;
+  if (payload == Payload::Color) frame.deferred_shading = deferred;
   reserve(context_, params_, chunks_.size() * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     const Chunk& chunk = chunks_[c];
@@ -394,16 +410,32 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     std::memcpy(static_cast<std::byte*>(params_.mapped()) + c * sizeof p, &p, sizeof p);
   }
 
-  const uint32_t last = 1 + 2 * static_cast<uint32_t>(chunks_.size());
+  // Timestamps: 0 and `rastered` bracket the raster passes (record_raster), `last` ends the
+  // deferred shading after them.
+  const uint32_t rastered = 1 + 2 * static_cast<uint32_t>(chunks_.size()), last = rastered + 1;
   vk::Timestamps timestamps(context_, last + 1);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
     record_raster(cb, request, binned, tiles, timestamps);
+    timestamps.write(cb, rastered);
+    if (deferred) {
+      const uint64_t params = params_.address();
+      const uint64_t pixels = uint64_t{request.width} * request.height;
+      vk::Grid grid = vk::grid_for((pixels + kShadeGroup - 1) / kShadeGroup,
+                                   context_.info().max_compute_work_group_count[0]);
+      shade_pass_.dispatch(cb, &params, grid.x, grid.y);
+      vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                      VK_PIPELINE_STAGE_HOST_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                      VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+    }
     timestamps.write(cb, last);
   });
   if (!frame.timings.render_ms) {
     frame.timings.render_ms = timestamps.elapsed_ms(0, last);
+    if (deferred) frame.timings.shading_ms = timestamps.elapsed_ms(rastered, last);
     for (uint32_t c = 0; binned && c < chunks_.size(); ++c) {
       std::optional<double> ms = timestamps.elapsed_ms(1 + 2 * c, 2 + 2 * c);
       if (ms) frame.timings.binning_ms = frame.timings.binning_ms.value_or(0) + *ms;

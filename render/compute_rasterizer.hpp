@@ -36,6 +36,13 @@ constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
 enum class SharedTiles { Auto, On, Off };
 SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles auto|on|off`
 
+// Whether pass 1 writes index keys that a pass over the image then shades, once per pixel
+// (shaders/shade.comp), instead of shading every fragment that passes the early depth test.
+// Auto: on for CPU devices (lavapipe, where a shader's branches cost whether taken or not:
+// measured faster, docs/performance.md), off on GPUs until one measures it.
+enum class DeferredShading { Auto, On, Off };
+DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
+
 // Particles per workgroup of the screen-binning passes (a multiple of 256).
 uint32_t bin_group_particles(uint64_t particles);
 
@@ -52,6 +59,7 @@ struct RasterOptions {
   // faster (docs/performance.md): on a CPU device (lavapipe), whose shared memory is ordinary
   // memory, they measured 2x slower.
   SharedTiles shared_tiles = SharedTiles::Auto;
+  DeferredShading deferred_shading = DeferredShading::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
@@ -117,7 +125,8 @@ class ComputeRasterizer {
 
   vk::Context& context_;
   RasterOptions options_;
-  const vk::ComputePipeline &small_pass_, &large_pass_, &decode_pass_;
+  bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
+  const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;     // where the device has what it needs
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only

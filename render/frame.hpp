@@ -36,6 +36,7 @@ struct FrameTimings {
   double upload_ms = 0;
   std::optional<double> render_ms;
   std::optional<double> binning_ms;  // the part of render_ms spent in the screen-bin sort
+  std::optional<double> shading_ms;  // the part of render_ms spent in deferred shading
   std::optional<double> resolve_ms;
   double readback_ms = 0;
   double total_ms = 0;  // wall clock of the whole render() call
@@ -48,8 +49,9 @@ struct Frame {
   std::vector<int64_t> ids;
   FrameCounts counts;
   FrameTimings timings;
-  bool screen_binned = false;  // pass 1 read the particles in screen-binned order
-  bool shared_tiles = false;   // and drew them into shared key tiles (rasterize_tiles.comp)
+  bool screen_binned = false;     // pass 1 read the particles in screen-binned order
+  bool shared_tiles = false;      // and drew them into shared key tiles (rasterize_tiles.comp)
+  bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
 };
 
 }  // namespace vki

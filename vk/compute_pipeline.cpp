@@ -1,6 +1,7 @@
 #include "vk/compute_pipeline.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "vk/check.hpp"
 #include "vk/context.hpp"
@@ -8,7 +9,8 @@
 namespace vki::vk {
 
 ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spirv,
-                                 uint32_t push_constant_bytes)
+                                 uint32_t push_constant_bytes,
+                                 std::span<const uint32_t> specialization)
     : context_(context), push_constant_bytes_(push_constant_bytes) {
   VkDevice device = context.device();
   VkShaderModule module = VK_NULL_HANDLE;
@@ -31,6 +33,12 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spi
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     info.stage.module = module;
     info.stage.pName = "main";
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t id = 0; id < specialization.size(); ++id)
+      entries.push_back({id, id * 4u, sizeof(uint32_t)});
+    const VkSpecializationInfo constants{static_cast<uint32_t>(entries.size()), entries.data(),
+                                         specialization.size_bytes(), specialization.data()};
+    if (!specialization.empty()) info.stage.pSpecializationInfo = &constants;
     info.layout = layout_;
     check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateComputePipelines");

@@ -14,7 +14,9 @@ class Context;
 
 class ComputePipeline {
  public:
-  ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t push_constant_bytes);
+  // `specialization`: values of the shader's 32-bit specialization constants 0, 1, ...
+  ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
+                  std::span<const uint32_t> specialization = {});
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;

@@ -204,10 +204,12 @@ Context::Context(const ContextOptions& options) {
 Context::~Context() { release(); }
 
 const ComputePipeline& Context::pipeline(std::span<const uint32_t> spirv,
-                                         uint32_t push_constant_bytes) {
+                                         uint32_t push_constant_bytes,
+                                         std::vector<uint32_t> specialization) {
   std::lock_guard lock(pipelines_mutex_);
-  std::unique_ptr<ComputePipeline>& slot = pipelines_[spirv.data()];
-  if (!slot) slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes);
+  std::unique_ptr<ComputePipeline>& slot = pipelines_[{spirv.data(), specialization}];
+  if (!slot)
+    slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes, specialization);
   return *slot;
 }
 

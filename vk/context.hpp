@@ -57,7 +57,9 @@ class Context {
 
   // The compute pipeline of an embedded shader, created on first use and shared by every user
   // of this context (pipeline creation compiles the shader: on lavapipe that costs milliseconds).
-  const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes);
+  // `specialization` gives the shader's 32-bit specialization constants 0, 1, ... in order.
+  const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
+                                  std::vector<uint32_t> specialization = {});
 
  private:
   void release();
@@ -76,7 +78,8 @@ class Context {
   uint64_t submit_value_ = 0;
   std::mutex submit_mutex_;  // the command pool and queue need external synchronization
   std::mutex pipelines_mutex_;
-  std::map<const uint32_t*, std::unique_ptr<ComputePipeline>> pipelines_;
+  std::map<std::pair<const uint32_t*, std::vector<uint32_t>>, std::unique_ptr<ComputePipeline>>
+      pipelines_;
   DeviceInfo info_;
   VkPhysicalDeviceMemoryProperties memory_{};
   bool graphics_renderer_ = false;

@@ -139,8 +139,25 @@ int tile_slot(int i, int j) {
 }
 #endif
 
+// The RGBA8 payload of particle `index` of the chunk `q` describes, seen at distance t along unit
+// ray d (c: its center in camera space, r: its radius). A splat is lit as if facing the eye; a
+// sphere by its surface normal where it is resolvable. Camera and style come from pc.params.
+uint shaded_payload(RasterParams q, uint index, float t, vec3 d, vec3 c, float r, bool splat) {
+  RasterParams p = pc.params;
+  uint global = q.ids != 0ul ? Ids(q.ids).v[index] : q.first_index + index;
+  float s = q.scalars != 0ul ? Scalars(q.scalars).v[index] : 0.0;
+  vec3 base = base_color(p.color_by, p.uniform_rgba, global, s, p.scalar_min, p.scalar_inv_range);
+  vec3 offset = t * d - c;
+  float len = length(offset);
+  vec3 normal = !splat && len > 0.0 && normal_resolvable(r, length(c)) ? offset / len : -d;
+  return pack_rgba8(shade(p.shading, base, normal, d));
+}
+
+// False in the pipelines of frames shaded afterwards (shade.comp), which leaves the shading out
+// of pass 1: on a CPU device (lavapipe) the code of a branch costs whether it is taken or not.
+layout(constant_id = 0) const bool kPass1Shades = true;
+
 // Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
-// A splat is lit as if facing the eye; a sphere by its surface normal where it is resolvable.
 void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
   RasterParams p = pc.params;
   // Address the row, so that images of more than 2^32 pixels index correctly.
@@ -155,18 +172,11 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
 #else
   if (depth > row.k[pixel]) return;
 #endif
-  uint global = p.ids != 0ul ? Ids(p.ids).v[index] : p.first_index + index;
-  uint payload;
-  if (p.payload == kPayloadId) {
-    payload = global;
-  } else {
-    float s = p.scalars != 0ul ? Scalars(p.scalars).v[index] : 0.0;
-    vec3 base = base_color(p.color_by, p.uniform_rgba, global, s, p.scalar_min, p.scalar_inv_range);
-    vec3 offset = t * d - c;
-    float len = length(offset);
-    vec3 normal = !splat && len > 0.0 && normal_resolvable(r, length(c)) ? offset / len : -d;
-    payload = pack_rgba8(shade(p.shading, base, normal, d));
-  }
+  // Index keys are shaded afterwards, once per pixel (shade.comp).
+  uint payload = p.first_index + index;
+  if (p.payload == kPayloadId && p.ids != 0ul) payload = Ids(p.ids).v[index];
+  if (kPass1Shades && p.payload == kPayloadColor)
+    payload = shaded_payload(p, index, t, d, c, r, splat);
   uint64_t key = depth | payload;
 #ifdef VKI_SHARED_TILE
   // No second plain read here: shared atomics are cheap, and a read racing them need not see

@@ -28,7 +28,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   vec3 forward;
   uint height;
   uint count;     // particles
-  uint payload;   // kPayloadColor or kPayloadId
+  uint payload;   // kPayload*
   uint shading;   // kShading*
   uint color_by;  // kColor*
   uint uniform_rgba;
@@ -49,7 +49,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t segments;         // BinSegments: pass 1 in shared key tiles (rasterize_tiles.comp), or 0
   uint bins_y;               // screen bins down the image; bins_x * bins_y <= kScreenBins
   uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
+  uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
+  uint pad0;
 };
+const uint kRasterParamsBytes = 232u;
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
 // the host sums, so that millions of threads do not serialize on one address.
@@ -83,8 +86,11 @@ const uint kBinTileSide = 64u;
 const uint kBinTilePixels = kBinTileSide * kBinTileSide;
 const uint kSegmentParticles = 8192u;
 
+// What pass 1 writes below a key's depth: RGBA8 (shaded there), the particle's global ID, or
+// its index in the frame's particles (first_index + index), shaded by shade.comp afterwards.
 const uint kPayloadColor = 0u;
 const uint kPayloadId = 1u;
+const uint kPayloadIndex = 2u;
 
 #ifdef __cplusplus
 VKI_SHARED_END

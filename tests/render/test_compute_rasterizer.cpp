@@ -269,6 +269,52 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   EXPECT_NE(std::count(p.global_index.begin(), p.global_index.end(), 30001u), 0);
 }
 
+// Deferred shading (pass 1 writes index keys, shade.comp lights each pixel once) against
+// shading in pass 1: the same colours, depths, IDs and counters bit for bit, for both
+// renderers, exact and fast quality (shade.comp knows a splat by the splat rule), the large
+// pass, bins, shared tiles, several chunks, and global IDs coloured by ID.
+TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
+  Particles p = random_particles(20011, 13);
+  p.spheres[5].radius = -1;
+  p.spheres[7] = {0.5, 0.5, 0.5, 0.15};  // a footprint for the large pass
+  for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(2 * i + 5);
+  FrameRequest r = full_request(p, 211, 157, View::Iso);
+  r.want_depth = r.want_ids = true;
+  r.splat_below_px = 1.5;  // fast quality: most of these spheres become splats
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off},
+      {.screen_bins = ScreenBins::On},
+      {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On},
+      {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
+      {.renderer = Renderer::Graphics, .chunk_particles = 3000}};
+  for (ColorBy by : {ColorBy::Scalar, ColorBy::Id}) {
+    for (Quality quality : {Quality::Exact, Quality::Fast}) {
+      r.style.color_by = by;
+      r.quality = quality;
+      for (size_t v = 0; v < variants.size(); ++v) {
+        RasterOptions in_pass = variants[v], deferred = variants[v];
+        in_pass.deferred_shading = DeferredShading::Off;
+        deferred.deferred_shading = DeferredShading::On;
+        Frame a = ComputeRasterizer(context(), in_pass).render(p, r);
+        Frame b = ComputeRasterizer(context(), deferred).render(p, r);
+        SCOPED_TRACE(testing::Message()
+                     << "variant " << v << " colour by " << int(by) << " quality " << int(quality));
+        EXPECT_FALSE(a.deferred_shading);
+        EXPECT_TRUE(b.deferred_shading);
+        expect_same_frame(a, b);
+        EXPECT_EQ(b.counts.skipped, 1u);
+        if (quality == Quality::Fast) {
+          EXPECT_GT(b.counts.splats, 1000u);
+        }
+      }
+    }
+  }
+  // Auto: on CPU devices only (docs/performance.md).
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).deferred_shading,
+            context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU);
+  EXPECT_THROW(parse_deferred_shading("sometimes"), UsageError);
+}
+
 // A particle count the device memory cannot hold is refused up front, with what it needs.
 TEST(ParticleMemory, RefusalSaysHowMuchIsNeeded) {
   vk::DeviceInfo info;

@@ -1,0 +1,35 @@
+#version 460
+// Deferred shading: turns the index keys pass 1 wrote (kPayloadIndex) into colour keys, one
+// shading per pixel instead of one per fragment that passes the early depth test. The depth is
+// kept; the payload becomes the RGBA8 of the visible particle, lit exactly as pass 1 would have
+// lit it (the same functions, and a splat recognised by the same rule). pc.params is the
+// frame's first chunk; a pixel finds its particle's chunk among the `chunks` that follow it.
+#extension GL_GOOGLE_include_directive : require
+
+layout(local_size_x = 256) in;
+
+#include "common/raster.glsl"
+
+void main() {
+  RasterParams p = pc.params;
+  uint64_t pixel = uint64_t(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256ul +
+                   gl_LocalInvocationID.x;
+  if (pixel >= uint64_t(p.width) * p.height) return;
+  Keys at = Keys(p.keys + pixel * 8ul);  // images may hold more than 2^32 key words' bytes
+  uint64_t key = at.k[0];
+  if (key == 0xfffffffffffffffful) return;
+  uint particle = uint(key);
+  RasterParams q = p;
+  for (uint k = 1u; k < p.chunks && particle - q.first_index >= q.count; ++k)
+    q = RasterParams(uint64_t(pc.params) + uint64_t(k) * kRasterParamsBytes);
+  uint index = particle - q.first_index;
+  vec4 sphere = Spheres(q.spheres).s[index];
+  vec3 c = camera_center(sphere);
+  float r = sphere.w;
+  float t = uintBitsToFloat(uint(key >> 32));
+  // splat()'s rule; a splat is lit along the ray to its center.
+  bool splat = p.splat_below > 0.0 && c.z > r && r * p.pixels_per_tan < p.splat_below * c.z;
+  int i = int(pixel % p.width), j = int(pixel / p.width);
+  vec3 d = splat ? normalize(c) : pixel_ray(i, j);
+  at.k[0] = (key & 0xffffffff00000000ul) | shaded_payload(q, index, t, d, c, r, splat);
+}
