@@ -60,8 +60,17 @@ void draw_particle(uint slot, bool in_range) {
     }
     return;
   }
-  for (int j = box.y; j <= box.w; ++j)
-    for (int i = box.x; i <= box.z; ++i) raster_pixel(i, j, c, sphere.w, index);
+  // One loop over the box's pixels, not rows then columns: lanes that run together (a
+  // subgroup, or a CPU device's SIMD vector) then wait for the largest area among them, not for
+  // the tallest box times the widest.
+  int i = box.x, j = box.y;
+  for (uint q = 0u; q < area; ++q) {
+    raster_pixel(i, j, c, sphere.w, index);
+    if (++i > box.z) {
+      i = box.x;
+      ++j;
+    }
+  }
 }
 
 #endif
