@@ -1,12 +1,11 @@
 # Sourced by the GPU-machine scripts (gpu-run.sh, gpu-suite.sh) with $B set to the build folder:
-# unpacks the Vulkan loader and validation layer debs of .gl/, points the loader at the NVIDIA
-# ICD when it finds no driver, maps the configuring machine's source path onto this checkout
-# (CTest files hold absolute paths), and sets what every run needs.
+# unpacks the Vulkan loader and validation layer debs of .gl/, finds an NVIDIA ICD the loader
+# can use (machines of the pool keep it in different places, and one once had none where the
+# loader looks), maps the configuring machine's source path onto this checkout (CTest files hold
+# absolute paths), and sets what every run needs. Returns non-zero, with what it saw, when no
+# Vulkan device works, so that a call does not spend its time on runs that cannot start.
 for f in .gl/*.deb; do dpkg -x "$f" /; done
 ldconfig
-if ! ls /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json >/dev/null 2>&1; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-fi
 build_root=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$B/CMakeCache.txt")
 if [ "$build_root" != "$(pwd)" ] && [ ! -e "$build_root" ]; then
   mkdir -p "$(dirname "$build_root")" && ln -s "$(pwd)" "$build_root"
@@ -14,3 +13,31 @@ fi
 export VKINSITU_DEVICE=gpu
 # mpirun runs as root on these machines.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+vulkan_works() { "$B/apps/vkinsitu" info >/dev/null 2>&1; }
+if ! vulkan_works; then
+  found=no
+  for libs in "" /usr/local/nvidia/lib64:/usr/local/nvidia/lib; do
+    for json in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd*.json \
+      /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json \
+      $(find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null); do
+      [ -e "$json" ] || continue
+      if VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} vulkan_works; then
+        export VK_DRIVER_FILES=$json
+        [ -n "$libs" ] && export LD_LIBRARY_PATH=$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+        found=yes
+        break 2
+      fi
+    done
+  done
+  if [ $found = no ]; then
+    echo "gpu-env: no Vulkan device works here. What there is:"
+    ls -l /usr/share/vulkan/icd.d /etc/vulkan/icd.d /usr/local/nvidia/share/vulkan/icd.d 2>&1
+    find /usr /etc /opt -name 'nvidia_icd*.json' -exec sh -c 'echo "$1"; cat "$1"' _ {} \; 2>&1
+    ldconfig -p | grep -E 'libvulkan|GLX_nvidia|nvidia-glcore' 2>&1
+    ls /usr/local/nvidia/lib64 2>&1 | head -20
+    "$B/apps/vkinsitu" info 2>&1 | tail -3
+    return 1 2>/dev/null || exit 1
+  fi
+fi
+echo "gpu-env: Vulkan works (VK_DRIVER_FILES=${VK_DRIVER_FILES:-loader default})"

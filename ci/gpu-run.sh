@@ -15,7 +15,7 @@ out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests render billion interop accuracy pipelines demo} "
 B=${BUILD:-build-gpu}
-. ci/gpu-env.sh
+. ci/gpu-env.sh || exit 1
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"
 

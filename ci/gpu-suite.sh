@@ -13,7 +13,7 @@ build=${BUILD:-build-cuda}
 out=${OUT:-out}
 mkdir -p "$out"
 B=$build
-. ci/gpu-env.sh
+. ci/gpu-env.sh || exit 1
 export VKINSITU_VALIDATION=1
 status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
