@@ -69,7 +69,7 @@ class CudaInterop : public ::testing::Test {
     ASSERT_EQ(cudaStreamCreate(&stream_), cudaSuccess);
   }
   void TearDown() override {
-    if (!cuda_present()) return;
+    if (!cuda_present() || !stream_) return;  // SetUp failed before it made the stream
     EXPECT_EQ(cudaStreamSynchronize(stream_), cudaSuccess);
     cudaStreamDestroy(stream_);
     EXPECT_EQ(cuda_vulkan_context().validation_messages(), messages_before_)
