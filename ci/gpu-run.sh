@@ -4,6 +4,7 @@
 # layer debs in .gl/ (see README, "Running on a GPU"). Results go to $OUT (or out/).
 #   STAGES="tests render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
 #                                                                  (default: all of them)
+# render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); render: the renderer table; billion: 10^9 particles
 # at 4096x4096; interop: zero copy vs copy-in per frame (bench_zero_copy); accuracy:
@@ -50,6 +51,17 @@ if [[ $stages == *" render "* ]]; then
     "$B/bench/bench_render" --particles $args --repeat 15 | tee -a "$out/bench.jsonl"
   done
   "$B/dem/bench_dem_cuda" | tee -a "$out/dem_cuda.jsonl"
+fi
+if [[ $stages == *" render-short "* ]]; then
+  echo "== renderer table, the target rows and the newest variants only (a short call)"
+  for args in "random:100000000 --size 4096x4096 --screen-bins off" \
+    "random:100000000 --size 4096x4096" "random:100000000 --size 4096x4096 --deferred-shading on" \
+    "random:100000000 --size 4096x4096 --shared-tiles on" "random:6000000" \
+    "random:6000000 --deferred-shading on" "random:6000000 --quality fast --splat-below 2" \
+    "random:6000000 --renderer graphics"; do
+    # shellcheck disable=SC2086  # the arguments are split on purpose
+    "$B/bench/bench_render" --particles $args --repeat 5 | tee -a "$out/bench.jsonl"
+  done
 fi
 if [[ $stages == *" billion "* ]]; then
   echo "== 10^9 particles"
