@@ -37,6 +37,7 @@ T* to_device(const std::vector<T>& host) {
   T* p = nullptr;
   check(cudaMalloc(&p, host.size() * sizeof(T)), "cudaMalloc");
   check(cudaMemcpy(p, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice), "copy");
+  check(cudaDeviceSynchronize(), "copy");  // landed before other streams read it
   return p;
 }
 

@@ -39,10 +39,8 @@ std::vector<uint64_t> random_keys(uint64_t seed, uint64_t count, int background_
 // Device memory holding `keys`, freed on scope exit.
 class DeviceKeys {
  public:
-  explicit DeviceKeys(const std::vector<uint64_t>& keys) : count_(keys.size()) {
-    EXPECT_EQ(cudaMalloc(&data_, keys.size() * 8), cudaSuccess);
-    EXPECT_EQ(cudaMemcpy(data_, keys.data(), keys.size() * 8, cudaMemcpyHostToDevice), cudaSuccess);
-  }
+  explicit DeviceKeys(const std::vector<uint64_t>& keys)
+      : data_(upload_to_device(keys)), count_(keys.size()) {}
   ~DeviceKeys() { cudaFree(data_); }
   uint64_t* data() const { return data_; }
   std::vector<uint64_t> host() const {
@@ -52,7 +50,7 @@ class DeviceKeys {
   }
 
  private:
-  uint64_t* data_ = nullptr;
+  uint64_t* data_;
   uint64_t count_;
 };
 

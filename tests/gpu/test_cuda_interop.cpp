@@ -120,6 +120,7 @@ TEST_F(CudaInterop, CudaWritesVulkanRendersCudaReadsKeys) {
 
   // CUDA -> Vulkan for keys: CUDA overwrites the shared key buffer, Vulkan copies it back.
   ASSERT_EQ(cudaMemset(keys.keys(), 0, from_cuda.size() * 8), cudaSuccess);
+  ASSERT_EQ(cudaDeviceSynchronize(), cudaSuccess);  // cudaMemset may return before it is done
   keys.copy_to(rasterizer.key_buffer());
   std::vector<uint64_t> back(reference.size(), 1);
   rasterizer.key_buffer().read(std::as_writable_bytes(std::span(back)));

@@ -34,8 +34,7 @@ std::vector<uint64_t> random_keys(uint64_t seed, int background_percent) {
 
 struct DeviceImage {
   explicit DeviceImage(const std::vector<uint64_t>& keys) {
-    EXPECT_EQ(cudaMalloc(&data, keys.size() * 8), cudaSuccess);
-    EXPECT_EQ(cudaMemcpy(data, keys.data(), keys.size() * 8, cudaMemcpyHostToDevice), cudaSuccess);
+    data = upload_to_device(keys);
     image = std::make_unique<cuda::CudaKeyImage>(data, kWidth, kHeight);
   }
   ~DeviceImage() {

@@ -102,15 +102,6 @@ void expect_same_image(const std::vector<uint8_t>& device, const std::vector<uin
   EXPECT_LE(differ, 0.001) << differ * 100 << "% of the pixels differ from the host render";
 }
 
-template <class T>
-T* device_copy(const std::vector<T>& host) {
-  T* p = nullptr;
-  EXPECT_EQ(cudaMalloc(&p, host.size() * sizeof(T)), cudaSuccess);
-  EXPECT_EQ(cudaMemcpy(p, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice),
-            cudaSuccess);
-  return p;
-}
-
 TEST(InsituCuda, WithoutACudaDeviceCudaMemoryIsAClearError) {
   if (cuda_present()) GTEST_SKIP() << "a CUDA device is present (checked by the other tests)";
   Context ctx("", "auto");
@@ -167,11 +158,11 @@ TEST(InsituCuda, CopyInFromCudaMallocArraysRendersWhatTheHostPathRenders) {
   for (uint64_t i = 0; i < kCount; ++i)
     x[i] = spheres[i].x, y[i] = spheres[i].y, z[i] = spheres[i].z, r[i] = spheres[i].w,
     s[i] = scalars[i];
-  double* dx = device_copy(x);
-  double* dy = device_copy(y);
-  double* dz = device_copy(z);
-  double* dr = device_copy(r);
-  double* ds = device_copy(s);
+  double* dx = upload_to_device(x);
+  double* dy = upload_to_device(y);
+  double* dz = upload_to_device(z);
+  double* dr = upload_to_device(r);
+  double* ds = upload_to_device(s);
   vki_particle_arrays soa{};
   soa.count = kCount;
   soa.memory = VKI_MEMORY_CUDA;
@@ -185,8 +176,8 @@ TEST(InsituCuda, CopyInFromCudaMallocArraysRendersWhatTheHostPathRenders) {
   expect_same_image(read_png(stats.output), host);
 
   // float32 AoS with a stride: xyz and radius read out of one float4 array.
-  Float4* d4 = device_copy(spheres);
-  float* dscalar = device_copy(scalars);
+  Float4* d4 = upload_to_device(spheres);
+  float* dscalar = upload_to_device(scalars);
   vki_particle_arrays aos{};
   aos.count = kCount;
   aos.memory = VKI_MEMORY_CUDA;
