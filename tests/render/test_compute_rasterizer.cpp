@@ -270,9 +270,10 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
 }
 
 // Deferred shading (pass 1 writes index keys, shade.comp lights each pixel once) against
-// shading in pass 1: the same colours, depths, IDs and counters bit for bit, for both
-// renderers, exact and fast quality (shade.comp knows a splat by the splat rule), the large
-// pass, bins, shared tiles, several chunks, and global IDs coloured by ID.
+// shading in pass 1: the same colours, depths, IDs and counters bit for bit, for exact and fast
+// quality (shade.comp knows a splat by the splat rule), the large
+// pass, bins, shared tiles, several chunks, and global IDs coloured by ID. The graphics renderer's
+// twin of this test is in test_graphics_renderer.cpp.
 TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
   Particles p = random_particles(20011, 13);
   p.spheres[5].radius = -1;
@@ -285,8 +286,7 @@ TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
       {.screen_bins = ScreenBins::Off},
       {.screen_bins = ScreenBins::On},
       {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On},
-      {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
-      {.renderer = Renderer::Graphics, .chunk_particles = 3000}};
+      {.screen_bins = ScreenBins::On, .chunk_particles = 3000}};
   for (ColorBy by : {ColorBy::Scalar, ColorBy::Id}) {
     for (Quality quality : {Quality::Exact, Quality::Fast}) {
       r.style.color_by = by;

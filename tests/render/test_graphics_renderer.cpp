@@ -85,6 +85,35 @@ TEST_F(GraphicsRendererTest, ChunkedUploadMatchesTheComputeRenderer) {
   expect_same_as_compute("chunked_global_ids", p, r, 1000);
 }
 
+// Deferred shading behind the fragment stage: index keys from the fragments, then shade.comp,
+// give the same image as fragments that shade, for exact and fast quality, chunks and global IDs.
+TEST_F(GraphicsRendererTest, DeferredShadingGivesTheSameImage) {
+  Particles p = random_particles(8009, 17);
+  p.spheres[5].radius = -1;
+  for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 2);
+  FrameRequest r = full_request(p, 131, 97, View::Iso);
+  r.want_depth = r.want_ids = true;
+  r.style.color_by = ColorBy::Id;
+  r.splat_below_px = 1.5;
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    RasterOptions in_pass{.renderer = Renderer::Graphics,
+                          .deferred_shading = DeferredShading::Off,
+                          .chunk_particles = 3000};
+    RasterOptions deferred = in_pass;
+    deferred.deferred_shading = DeferredShading::On;
+    Frame a = ComputeRasterizer(context(), in_pass).render(p, r);
+    Frame b = ComputeRasterizer(context(), deferred).render(p, r);
+    EXPECT_FALSE(a.deferred_shading);
+    EXPECT_TRUE(b.deferred_shading);
+    EXPECT_EQ(a.rgba, b.rgba) << int(quality);
+    EXPECT_EQ(a.depth, b.depth) << int(quality);
+    EXPECT_EQ(a.ids, b.ids) << int(quality);
+    EXPECT_EQ(a.counts.skipped, 1u);
+    EXPECT_EQ(b.counts.splats, a.counts.splats);
+  }
+}
+
 TEST(DepthOfDistance, KeepsTheOrderOfDistancesInsideTheDepthRange) {
   float previous = glsl::depth_of_distance(0.0f);
   EXPECT_GT(previous, 0.0f);
