@@ -17,14 +17,14 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 vulkan_works() { "$B/apps/vkinsitu" info >/dev/null 2>&1; }
 if ! vulkan_works; then
   found=no
-  for libs in "" /usr/local/nvidia/lib64:/usr/local/nvidia/lib; do
-    for json in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd*.json \
-      /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json \
-      $(find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null); do
-      [ -e "$json" ] || continue
-      if VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} vulkan_works; then
-        export VK_DRIVER_FILES=$json
-        [ -n "$libs" ] && export LD_LIBRARY_PATH=$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+  icds=$(ls /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd*.json \
+    /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json 2>/dev/null
+  find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null)
+  for extra in "" /usr/local/nvidia/lib64:/usr/local/nvidia/lib; do
+    libs=$extra${LD_LIBRARY_PATH:+${extra:+:}$LD_LIBRARY_PATH}
+    for json in $(echo "$icds" | sort -u); do
+      if VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs vulkan_works; then
+        export VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs
         found=yes
         break 2
       fi

@@ -13,7 +13,9 @@ build=${BUILD:-build-cuda}
 out=${OUT:-out}
 mkdir -p "$out"
 B=$build
-. ci/gpu-env.sh || exit 1
+# Without Vulkan the CUDA-only steps (combine tests, sanitizers, the combine benchmark) still say
+# something; the interop tests then fail, and the status says so.
+. ci/gpu-env.sh || echo "gpu-suite: going on without Vulkan: only the CUDA-only steps can pass"
 export VKINSITU_VALIDATION=1
 status=0
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
@@ -41,7 +43,7 @@ for tool in memcheck racecheck synccheck; do
         "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" \
           --gtest_filter="$case" > "$log.case" 2>&1 || {
           echo "   $tool fails alone: $case"
-          grep -m 3 -E "Error|Race|hazard" "$log.case"
+          grep -m 3 -iE "invalid|error|race|hazard" "$log.case"
         }
       done
       rm -f "$log.case"

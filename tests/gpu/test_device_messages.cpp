@@ -86,6 +86,8 @@ TEST_P(DeviceMessages, EncodeAndReceiveMatchTheHostPath) {
       ASSERT_LE(message.size(), buffer.size());
       ASSERT_EQ(cudaMemcpy(buffer.data(), message.data(), message.size(), cudaMemcpyDefault),
                 cudaSuccess);
+      // A device-to-device cudaMemcpy returns before it is done; receive() runs on another stream.
+      ASSERT_EQ(cudaDeviceSynchronize(), cudaSuccess);
       in->receive(region, buffer.first(message.size()), codec, mode);
       CpuKeyImage cpu(kWidth, kHeight, mine);
       cpu.receive(region, expected, codec, mode);

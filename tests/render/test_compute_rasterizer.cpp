@@ -315,6 +315,31 @@ TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
   EXPECT_THROW(parse_deferred_shading("sometimes"), UsageError);
 }
 
+// Exact depth ties between two particles: deferred shading keeps the smaller index (the
+// reference's rule), shading in pass 1 the smaller RGBA8 (docs/architecture.md).
+TEST_F(ComputeRasterizerTest, DeferredShadingTiesGoToTheSmallerIndex) {
+  Particles both;
+  both.spheres = {{0.5, 0.5, 0.5, 0.2}, {0.5, 0.5, 0.5, 0.2}};
+  both.scalar = {1.0, 0.0};
+  FrameRequest r = full_request(both, 48, 48, View::Front);
+  r.style.color_by = ColorBy::Scalar;
+  r.style.scalar_range = {{0.0, 1.0}};
+  auto render = [&](const Particles& p, DeferredShading deferred) {
+    return ComputeRasterizer(context(), {.deferred_shading = deferred}).render(p, r);
+  };
+  Particles first = both, second = both;
+  first.spheres.pop_back();
+  first.scalar.pop_back();
+  second.spheres.erase(second.spheres.begin());
+  second.scalar.erase(second.scalar.begin());
+  const Frame a = render(first, DeferredShading::Off), b = render(second, DeferredShading::Off);
+  ASSERT_NE(a.rgba, b.rgba);
+  EXPECT_EQ(render(both, DeferredShading::On).rgba, a.rgba);
+  std::vector<uint32_t> smaller(a.rgba.size());
+  for (size_t i = 0; i < smaller.size(); ++i) smaller[i] = std::min(a.rgba[i], b.rgba[i]);
+  EXPECT_EQ(render(both, DeferredShading::Off).rgba, smaller);
+}
+
 // A particle count the device memory cannot hold is refused up front, with what it needs.
 TEST(ParticleMemory, RefusalSaysHowMuchIsNeeded) {
   vk::DeviceInfo info;
