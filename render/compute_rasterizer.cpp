@@ -37,6 +37,16 @@ void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::Memor
   if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
 }
 
+// The key image written by shaders of `stages`, made visible to what reads it next: the shade and
+// decode passes, copies, or the host.
+void keys_written_barrier(VkCommandBuffer cb, VkPipelineStageFlags stages) {
+  vk::barrier(cb, stages, VK_ACCESS_SHADER_WRITE_BIT,
+              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                  VK_PIPELINE_STAGE_HOST_BIT,
+              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                  VK_ACCESS_HOST_READ_BIT);
+}
+
 // Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per
 // kSegmentParticles particles.
 uint64_t segment_capacity(uint64_t particles) {
@@ -336,11 +346,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
   }
-  vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_WRITE_BIT,
-              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                  VK_PIPELINE_STAGE_HOST_BIT,
-              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                  VK_ACCESS_HOST_READ_BIT);
+  keys_written_barrier(cb, raster_stages);
 }
 
 void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
@@ -425,11 +431,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       vk::Grid grid = vk::grid_for((pixels + kShadeGroup - 1) / kShadeGroup,
                                    context_.info().max_compute_work_group_count[0]);
       shade_pass_.dispatch(cb, &params, grid.x, grid.y);
-      vk::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                      VK_PIPELINE_STAGE_HOST_BIT,
-                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                      VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+      keys_written_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     }
     timestamps.write(cb, last);
   });

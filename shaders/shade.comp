@@ -27,8 +27,7 @@ void main() {
   vec3 c = camera_center(sphere);
   float r = sphere.w;
   float t = uintBitsToFloat(uint(key >> 32));
-  // splat()'s rule; a splat is lit along the ray to its center.
-  bool splat = p.splat_below > 0.0 && c.z > r && r * p.pixels_per_tan < p.splat_below * c.z;
+  bool splat = splat_rule(c, r);  // a splat is lit along the ray to its center
   int i = int(pixel % p.width), j = int(pixel / p.width);
   vec3 d = splat ? normalize(c) : pixel_ray(i, j);
   at.k[0] = (key & 0xffffffff00000000ul) | shaded_payload(q, index, t, d, c, r, splat);

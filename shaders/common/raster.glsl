@@ -198,10 +198,18 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
 // Fast quality: a sphere entirely in front of the eye whose projected radius is below
 // splat_below pixels. Returns false (draw it exactly) otherwise; true once handled, which
 // includes a center projecting outside the image (then nothing is drawn).
+// The splat rule: fast quality, the sphere (center c in camera space, radius r) entirely in
+// front of the eye and of projected radius below splat_below pixels. Also how shade.comp knows
+// a splat's pixel.
+bool splat_rule(vec3 c, float r) {
+  RasterParams p = pc.params;
+  return p.splat_below > 0.0 && c.z > r && r * p.pixels_per_tan < p.splat_below * c.z;
+}
+
 bool splat(vec3 c, float r, uint index, out bool drawn) {
   RasterParams p = pc.params;
   drawn = false;
-  if (!(c.z > r && r * p.pixels_per_tan < p.splat_below * c.z)) return false;
+  if (!splat_rule(c, r)) return false;
   // The pixel that contains the projected center, in the image-plane convention of pixel_ray.
   float x = (c.x / (c.z * p.tan_x) + 1.0) * 0.5 * float(p.width);
   float y = (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * float(p.height);
