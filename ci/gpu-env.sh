@@ -33,7 +33,12 @@ if ! vulkan_works; then
   if [ $found = no ]; then
     echo "gpu-env: no Vulkan device works here. What there is:"
     ls -l /usr/share/vulkan/icd.d /etc/vulkan/icd.d /usr/local/nvidia/share/vulkan/icd.d 2>&1
-    find /usr /etc /opt -name 'nvidia_icd*.json' -exec sh -c 'echo "$1"; cat "$1"' _ {} \; 2>&1
+    for json in $icds; do
+      echo "$json"; cat "$json"
+      lib=$(sed -n 's/.*"library_path" *: *"\([^"]*\)".*/\1/p' "$json")
+      [ -e "$lib" ] || lib=$(ldconfig -p | awk -v l="$lib" '$1 == l {print $NF; exit}')
+      echo "its library: ${lib:-not found by ldconfig}"; [ -n "$lib" ] && ldd "$lib" | grep -i 'not found'
+    done
     ldconfig -p | grep -E 'libvulkan|GLX_nvidia|nvidia-glcore' 2>&1
     ls /usr/local/nvidia/lib64 2>&1 | head -20
     "$B/apps/vkinsitu" info 2>&1 | tail -3
