@@ -20,8 +20,19 @@ if ! vulkan_works; then
   icds=$(ls /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd*.json \
     /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json 2>/dev/null
   find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null)
-  for extra in "" /usr/local/nvidia/lib64:/usr/local/nvidia/lib; do
+  # The NVIDIA ICD (libGLX_nvidia) links X libraries that a bare machine may lack: .gl/x11/
+  # holds Debian's, unpacked aside (never onto /, whose own versions they could replace).
+  x11=/opt/vkinsitu-x11
+  for f in .gl/x11/*.deb; do [ -e "$f" ] && dpkg -x "$f" "$x11"; done
+  x11_libs=$x11/usr/lib/x86_64-linux-gnu:$x11/lib/x86_64-linux-gnu
+  nvidia_libs=/usr/local/nvidia/lib64:/usr/local/nvidia/lib
+  for extra in "" $nvidia_libs $x11_libs $nvidia_libs:$x11_libs; do
     libs=$extra${LD_LIBRARY_PATH:+${extra:+:}$LD_LIBRARY_PATH}
+    if LD_LIBRARY_PATH=$libs vulkan_works; then  # the loader's own search, with these libraries
+      export LD_LIBRARY_PATH=$libs
+      found=yes
+      break
+    fi
     for json in $(echo "$icds" | sort -u); do
       if VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs vulkan_works; then
         export VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs
@@ -41,7 +52,8 @@ if ! vulkan_works; then
     done
     ldconfig -p | grep -E 'libvulkan|GLX_nvidia|nvidia-glcore' 2>&1
     ls /usr/local/nvidia/lib64 2>&1 | head -20
-    "$B/apps/vkinsitu" info 2>&1 | tail -3
+    echo "gpu-env: the loader's own messages (VK_LOADER_DEBUG=error,warn,driver):"
+    VK_LOADER_DEBUG=error,warn,driver "$B/apps/vkinsitu" info 2>&1 | tail -25
     return 1 2>/dev/null || exit 1
   fi
 fi
