@@ -17,9 +17,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 vulkan_works() { "$B/apps/vkinsitu" info >/dev/null 2>&1; }
 if ! vulkan_works; then
   found=no
-  icds=$(ls /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd*.json \
-    /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json 2>/dev/null
-  find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null)
+  icds=$(find /usr /etc /opt -name 'nvidia_icd*.json' 2>/dev/null | sort -u)
   # The NVIDIA ICD (libGLX_nvidia) links X libraries that a bare machine may lack: .gl/x11/
   # holds Debian's, unpacked aside (never onto /, whose own versions they could replace).
   x11=/opt/vkinsitu-x11
@@ -28,12 +26,13 @@ if ! vulkan_works; then
   nvidia_libs=/usr/local/nvidia/lib64:/usr/local/nvidia/lib
   for extra in "" $nvidia_libs $x11_libs $nvidia_libs:$x11_libs; do
     libs=$extra${LD_LIBRARY_PATH:+${extra:+:}$LD_LIBRARY_PATH}
-    if LD_LIBRARY_PATH=$libs vulkan_works; then  # the loader's own search, with these libraries
+    # The loader's own search with these libraries (without any, it failed above).
+    if [ -n "$extra" ] && LD_LIBRARY_PATH=$libs vulkan_works; then
       export LD_LIBRARY_PATH=$libs
       found=yes
       break
     fi
-    for json in $(echo "$icds" | sort -u); do
+    for json in $icds; do
       if VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs vulkan_works; then
         export VK_DRIVER_FILES=$json LD_LIBRARY_PATH=$libs
         found=yes

@@ -195,9 +195,6 @@ void raster_pixel(int i, int j, vec3 c, float r, uint index) {
   if (t > 0.0) write_key(i, j, t, d, c, r, false, index);
 }
 
-// Fast quality: a sphere entirely in front of the eye whose projected radius is below
-// splat_below pixels. Returns false (draw it exactly) otherwise; true once handled, which
-// includes a center projecting outside the image (then nothing is drawn).
 // The splat rule: fast quality, the sphere (center c in camera space, radius r) entirely in
 // front of the eye and of projected radius below splat_below pixels. Also how shade.comp knows
 // a splat's pixel.
@@ -206,6 +203,9 @@ bool splat_rule(vec3 c, float r) {
   return p.splat_below > 0.0 && c.z > r && r * p.pixels_per_tan < p.splat_below * c.z;
 }
 
+// Draws a sphere that the splat rule takes as its one splat pixel. Returns false (draw it
+// exactly) otherwise; true once handled, which includes a center projecting outside the image
+// (then nothing is drawn).
 bool splat(vec3 c, float r, uint index, out bool drawn) {
   RasterParams p = pc.params;
   drawn = false;

@@ -271,9 +271,9 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
 
 // Deferred shading (pass 1 writes index keys, shade.comp lights each pixel once) against
 // shading in pass 1: the same colours, depths, IDs and counters bit for bit, for exact and fast
-// quality (shade.comp knows a splat by the splat rule), the large
-// pass, bins, shared tiles, several chunks, and global IDs coloured by ID. The graphics renderer's
-// twin of this test is in test_graphics_renderer.cpp.
+// quality (shade.comp knows a splat by the splat rule), the large pass, bins, shared tiles,
+// several chunks, and global IDs coloured by ID. The graphics renderer's twin of this test is in
+// test_graphics_renderer.cpp.
 TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
   Particles p = random_particles(20011, 13);
   p.spheres[5].radius = -1;
