@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cuda_interop/vulkan_device.hpp"
+#include "device_upload.hpp"
 #include "io/generators.hpp"
 #include "vkinsitu/vkinsitu.h"
 
@@ -34,11 +35,9 @@ void check(vki_status status, const char* what) {
 
 template <class T>
 T* to_device(const std::vector<T>& host) {
-  T* p = nullptr;
-  check(cudaMalloc(&p, host.size() * sizeof(T)), "cudaMalloc");
-  check(cudaMemcpy(p, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice), "copy");
-  check(cudaDeviceSynchronize(), "copy");  // landed before other streams read it
-  return p;
+  T* device = nullptr;
+  check(vki::test::copy_to_new_device_memory(host, &device), "upload");
+  return device;
 }
 
 double median(std::vector<double> v) {

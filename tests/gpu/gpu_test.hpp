@@ -5,10 +5,10 @@
 #include <cuda_runtime.h>
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <vector>
 
 #include "cuda_interop/vulkan_device.hpp"
+#include "device_upload.hpp"
 #include "vk/context.hpp"
 
 namespace vki::test {
@@ -20,18 +20,11 @@ inline vk::Context& cuda_vulkan_context() {
   return context;
 }
 
-// Fresh device memory holding `host`, landed before this returns. A cudaMemcpy from pageable
-// memory may return before its DMA reaches the device, and the code under test works on
-// non-blocking streams, which do not wait for the legacy default stream: without the device
-// synchronization its kernels could read the memory before the copy lands (a combine test failed
-// so when other processes loaded the GPU).
+// Fresh device memory holding `host`, landed before this returns (see device_upload.hpp).
 template <class T>
 T* upload_to_device(const std::vector<T>& host) {
   T* device = nullptr;
-  EXPECT_EQ(cudaMalloc(&device, std::max<size_t>(host.size(), 1) * sizeof(T)), cudaSuccess);
-  EXPECT_EQ(cudaMemcpy(device, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice),
-            cudaSuccess);
-  EXPECT_EQ(cudaDeviceSynchronize(), cudaSuccess);
+  EXPECT_EQ(copy_to_new_device_memory(host, &device), cudaSuccess);
   return device;
 }
 
