@@ -4,7 +4,7 @@
 #   2. release build, all tests (Vulkan ones on lavapipe with the validation layer on);
 #   3. ASan+UBSan build, all tests again (our host code around lavapipe included) except the CLI
 #      test, which caps the address space to provoke out-of-memory and so cannot host ASan, and
-#      the mpirun test, whose OpenMPI/hwloc allocations LeakSanitizer reports as leaks (the
+#      the mpirun tests, whose OpenMPI/hwloc allocations LeakSanitizer reports as leaks (the
 #      in-process sort-last tests cover the same compositing code under the sanitizers).
 # GPU-only tests report themselves as skipped where no GPU is present.
 set -euo pipefail
@@ -27,4 +27,4 @@ cmake --build build-asan -j "$jobs"
 # flags OpenMPI's own allocations), the CLI test (it runs the tool as a subprocess), and the
 # out-of-tree install test (a sanitized library cannot link into an unsanitized example).
 ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
-  -E '^(cli|mpi_render|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'
+  -E '^(cli|mpi_render|mpi_faults|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'

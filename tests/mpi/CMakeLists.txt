@@ -5,9 +5,11 @@
 # library only; skipped (not added) where no MPI launcher is installed.
 find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
 if(MPIEXEC_EXECUTABLE)
-  add_test(NAME mpi_render
-           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_render.py $<TARGET_FILE:vkinsitu>
-                   ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(mpi_render PROPERTIES TIMEOUT 600 LABELS "vulkan;mpi"
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  foreach(name render faults)
+    add_test(NAME mpi_${name}
+             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_${name}.py
+                     $<TARGET_FILE:vkinsitu> ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(mpi_${name} PROPERTIES TIMEOUT 600 LABELS "vulkan;mpi"
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
 endif()

@@ -4,10 +4,8 @@
 Usage: test_mpi_render.py PATH_TO_VKINSITU [PATH_TO_MPIRUN] [unittest options]
        (mpirun defaults to `mpirun` on PATH; VKINSITU_BIN / MPIEXEC may be set instead)
 
-Every run happens in a fresh temporary directory with VKINSITU_VALIDATION=1 and VKINSITU_DEVICE=cpu
-unless the caller set it. Open MPI's mpirun gets --oversubscribe (up to 8 ranks on a small host);
-as root, OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM)=1 are set unless the caller set them. Every command has
-a timeout, so a hang is a failure, not a stuck test.
+How runs happen (fresh directories, validation on, timeouts): mpi_harness.py. Faults under mpirun:
+test_mpi_faults.py.
 
 What is checked:
   1. Invariant: for P = 1..8 the PNG, --depth-out and --id-out files written under mpirun are
@@ -18,34 +16,20 @@ What is checked:
      travel sparse) are exact; the image and depth are byte-identical across strategies.
   3. --gather none: each rank writes OUT.rows<B>-<E>.png (and depth / id tiles) holding rows
      [B, E); the tiles, in row order, are the single-rank image; ranks with no rows write nothing.
-  4. Faults: a rank's missing or malformed per-rank file, ranks that disagree on the frame
-     (MPMD), bad flag values, impossible --radix: non-zero exit (2, as without mpirun), a message
-     naming the rank / flag / value, no output file; more ranks than rows works.
-  5. Per-rank inputs (--particles DIR/part_{rank}.csv) give the image of their union.
+  4. Per-rank inputs (--particles DIR/part_{rank}.csv) give the image of their union.
 """
-
 import json
 import os
 import re
-import random
 import shutil
-import signal
 import struct
-import subprocess
 import sys
 import tempfile
-import time
-import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mpi_harness import (ALL_OUTS, OUT_FILES, MpiTestCase, csv_rows, main,  # noqa: E402
+                         render_args, write_csv)
 from file_formats import parse_npy, parse_png, read_bytes, read_npy, read_png, tree  # noqa: E402
-
-BIN = None  # set in main()
-MPIRUN = None
-MPIRUN_FLAGS = []  # --oversubscribe for Open MPI
-TIMEOUT_S = 60
-RUNS = {"mpirun": 0, "single": 0}
-DURATIONS = []  # (seconds, test id)
 
 STRATEGIES = ["direct-send", "binary-tree", "binary-swap", "radix-k"]
 PARTITIONS = ["slab-x", "slab-y", "slab-z", "interleaved", "random"]
@@ -56,153 +40,6 @@ SCENES = [("random:3000:7", "96x64"), ("sample", "80x80")]
 # other particle: at least 99% of the pixels must be within 4 on every channel.
 COMPACT_MAX_CHANNEL_ERROR = 4
 COMPACT_MIN_CLOSE_FRACTION = 0.99
-
-# ---------------------------------------------------------------------------------------------
-# File formats.
-
-
-def write_csv(path, rows, scalar=True):
-    with open(path, "w") as f:
-        f.write("x,y,z,radius,mass\n" if scalar else "x,y,z,radius\n")
-        for row in rows:
-            f.write(",".join("%.6g" % v for v in (row if scalar else row[:4])) + "\n")
-
-
-def write_npy(path, rows):
-    columns = len(rows[0])
-    header = "{'descr': '<f4', 'fortran_order': False, 'shape': (%d, %d), }" % (len(rows),
-                                                                              columns)
-    header += " " * ((64 - (10 + len(header) + 1) % 64) % 64) + "\n"
-    with open(path, "wb") as f:
-        f.write(b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode("latin1"))
-        for row in rows:
-            f.write(struct.pack("<%df" % columns, *row))
-
-
-def csv_rows(count, seed):
-    rng = random.Random(seed)
-    return [(rng.random(), rng.random(), rng.random(), rng.uniform(0.02, 0.06),
-             rng.uniform(0.0, 10.0)) for _ in range(count)]
-
-
-# ---------------------------------------------------------------------------------------------
-# Running the tool.
-
-
-def base_env():
-    env = dict(os.environ)
-    env["VKINSITU_VALIDATION"] = "1"
-    env.setdefault("VKINSITU_DEVICE", "cpu")  # a GPU host sets gpu
-    if hasattr(os, "geteuid") and os.geteuid() == 0:
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    return env
-
-
-def single_env():
-    """The environment of a plain (one-rank) run: nothing that makes the tool think it is an MPI
-    rank, even when this script itself runs under a launcher."""
-    env = base_env()
-    for name in list(env):
-        if name.startswith(("OMPI_COMM_WORLD", "PMI_", "PMIX_")) or name == "MPI_LOCALNRANKS":
-            del env[name]
-    return env
-
-
-class Result:
-    def __init__(self, command, returncode, stdout, stderr, seconds):
-        self.command, self.returncode = command, returncode
-        self.stdout, self.stderr, self.seconds = stdout, stderr, seconds
-
-    def describe(self):
-        shown = " ".join(repr(a) if (not a or " " in a) else a for a in self.command)
-        return "\ncommand: %s\nexit: %s\nstdout: %s\nstderr: %s" % (
-            shown, self.returncode, self.stdout.strip()[-2000:], self.stderr.strip()[-3000:])
-
-
-def run_command(command, cwd, env):
-    start = time.monotonic()
-    # A session of its own, so that on a timeout mpirun and every rank it started can be killed.
-    p = subprocess.Popen(command, cwd=cwd, env=env, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, start_new_session=True)
-    try:
-        stdout, stderr = p.communicate(timeout=TIMEOUT_S)
-        return Result(command, p.returncode, stdout, stderr, time.monotonic() - start)
-    except subprocess.TimeoutExpired:
-        for sig in (signal.SIGTERM, signal.SIGKILL):
-            try:
-                os.killpg(p.pid, sig)
-            except ProcessLookupError:
-                pass
-            try:
-                stdout, stderr = p.communicate(timeout=5)
-                break
-            except subprocess.TimeoutExpired:
-                stdout, stderr = "", ""
-        return Result(command, "TIMEOUT after %d s" % TIMEOUT_S, stdout or "", stderr or "",
-                      time.monotonic() - start)
-
-
-def render_args(particles, size, outs, extra=()):
-    args = ["render", "--particles", particles, "--size", size]
-    for flag, name in outs:
-        args += [flag, name]
-    return args + list(extra)
-
-
-ALL_OUTS = [("--out", "o.png"), ("--depth-out", "d.npy"), ("--id-out", "i.npy")]
-OUT_FILES = ["o.png", "d.npy", "i.npy"]
-
-
-class MpiTestCase(unittest.TestCase):
-    maxDiff = None
-
-    def setUp(self):
-        self.dir = tempfile.mkdtemp(prefix="vkinsitu-mpi-")
-        self.env = base_env()
-        self.started = time.monotonic()
-
-    def tearDown(self):
-        shutil.rmtree(self.dir, ignore_errors=True)
-        DURATIONS.append((time.monotonic() - self.started, self.id().split(".", 1)[1]))
-
-    def path(self, *names):
-        return os.path.join(self.dir, *names)
-
-    def single(self, args, cwd=None):
-        RUNS["single"] += 1
-        return run_command([BIN] + list(args), cwd or self.dir, single_env())
-
-    def mpirun(self, ranks, args, cwd=None):
-        RUNS["mpirun"] += 1
-        return run_command([MPIRUN] + MPIRUN_FLAGS + ["-np", str(ranks), BIN] + list(args),
-                           cwd or self.dir, self.env)
-
-    def mpmd(self, parts, cwd=None):
-        """parts: [(ranks, args), ...] -> mpirun -np A vkinsitu ARGS : -np B vkinsitu ARGS ..."""
-        RUNS["mpirun"] += 1
-        command = [MPIRUN] + MPIRUN_FLAGS
-        for i, (ranks, args) in enumerate(parts):
-            command += ([":"] if i else []) + ["-np", str(ranks), BIN] + list(args)
-        return run_command(command, cwd or self.dir, self.env)
-
-    def assert_ok(self, result, directory, expected_files):
-        info = result.describe()
-        self.assertEqual(result.returncode, 0, "expected exit status 0" + info)
-        self.assertNotIn("validation", result.stderr.lower(), "validation messages" + info)
-        self.assertEqual(sorted(tree(directory)), sorted(expected_files),
-                         "unexpected set of files in %s" % directory + info)
-
-    def reference(self, particles, size, extra=(), cwd=None):
-        """Single-rank render with all three outputs: {name: bytes} plus 'json'."""
-        d = tempfile.mkdtemp(dir=cwd or self.dir, prefix="ref-")
-        r = self.single(render_args(particles, size, ALL_OUTS, list(extra) + ["--json"]), cwd=d)
-        self.assert_ok(r, d, OUT_FILES)
-        out = {name: read_bytes(os.path.join(d, name)) for name in OUT_FILES}
-        out["json"] = json.loads(r.stdout)
-        shutil.rmtree(d)
-        return out
-
 
 # ---------------------------------------------------------------------------------------------
 # 1. Byte-identical to one rank.
@@ -458,131 +295,7 @@ class GatherNoneTest(MpiTestCase):
 
 
 # ---------------------------------------------------------------------------------------------
-# 4. Faults.
-
-
-class FaultTest(MpiTestCase):
-    def setUp(self):
-        super().setUp()
-        os.mkdir(self.path("in"))
-        write_csv(self.path("in", "part_0.csv"), csv_rows(20, 1))
-        write_csv(self.path("in", "part_1.csv"), csv_rows(20, 2))
-        self.inputs = tree(self.dir)
-
-    def assert_fails(self, result, keywords):
-        """Non-zero exit (mpirun's), a message naming every keyword, no output of any kind."""
-        info = result.describe()
-        self.assertNotEqual(result.returncode, 0, "expected a non-zero exit status" + info)
-        self.assertFalse(str(result.returncode).startswith("TIMEOUT"), "hung" + info)
-        for word in keywords:
-            self.assertIn(word.lower(), result.stderr.lower(),
-                          "stderr should mention %r" % word + info)
-        self.assertNotIn("wrote", result.stdout, "claims to have written output" + info)
-        self.assertEqual(sorted(tree(self.dir) - self.inputs), [], "output left behind" + info)
-
-    def per_rank(self, ranks, extra=()):
-        return self.mpirun(ranks, render_args(os.path.join("in", "part_{rank}.csv"), "48x32",
-                                              ALL_OUTS, extra))
-
-    def test_missing_rank_file(self):
-        self.assert_fails(self.per_rank(3), ["rank 2", "part_2.csv", "no such file"])
-
-    def test_malformed_rank_file(self):
-        with open(self.path("in", "part_2.csv"), "w") as f:
-            f.write("x,y,z,radius,mass\n0.1,0.2,0.3,0.05,1\n0.5,abc,0.5,0.05,1\n")
-        self.inputs = tree(self.dir)
-        self.assert_fails(self.per_rank(3), ["rank 2", "part_2.csv:3", "abc"])
-
-    def test_rank_file_without_scalar_column(self):
-        write_csv(self.path("in", "part_2.csv"), csv_rows(20, 3), scalar=False)
-        self.inputs = tree(self.dir)
-        self.assert_fails(self.per_rank(3, ["--scalar-column", "mass"]),
-                          ["rank 2", "part_2.csv", "mass"])
-
-    def test_ranks_disagree_on_image_size(self):
-        common = ["--particles", "random:200:3"] + [x for o in ALL_OUTS for x in o]
-        r = self.mpmd([(1, ["render"] + common + ["--size", "64x64"]),
-                       (1, ["render"] + common + ["--size", "32x32"])])
-        self.assert_fails(r, ["disagree", "64x64", "32x32"])
-
-    def test_ranks_disagree_on_view_or_shading(self):
-        # The camera and the shading are part of the frame as much as its size: ranks that
-        # render different views would composite into an image that is neither.
-        common = ["--particles", "random:200:3", "--size", "32x32"] + \
-            [x for o in ALL_OUTS for x in o]
-        for flag, a, b in [("--view", "iso", "top"), ("--shading", "phong", "flat")]:
-            with self.subTest(flag=flag):
-                r = self.mpmd([(1, ["render"] + common + [flag, a]),
-                               (1, ["render"] + common + [flag, b])])
-                self.assert_fails(r, ["disagree"])
-
-    def test_bad_flag_values(self):
-        for flag, value, ranks in [("--codec", "zip", 2), ("--strategy", "fastest", 2),
-                                   ("--partition", "cubes", 3), ("--gather", "all", 2),
-                                   ("--combine", "gpu", 2), ("--radix", "4,x", 2),
-                                   ("--placement", "0,0,1", 3), ("--placement", "1,0", 3),
-                                   ("--placement", "auto", 2)]:
-            keywords = [flag, "'x'" if flag == "--radix" else value]
-            with self.subTest(flag=flag, value=value):
-                r = self.mpirun(ranks, render_args("random:200:3", "32x32", ALL_OUTS,
-                                                   [flag, value]))
-                self.assert_fails(r, keywords)
-
-    def test_bad_flag_on_one_rank_only(self):
-        common = ["--particles", "random:200:3", "--size", "32x32"] + \
-            [x for o in ALL_OUTS for x in o]
-        r = self.mpmd([(2, ["render"] + common), (1, ["render"] + common + ["--codec", "zip"])])
-        self.assert_fails(r, ["rank 2", "--codec", "zip"])
-
-    def test_radix_factors_do_not_match_rank_count(self):
-        r = self.mpirun(6, render_args("random:200:3", "32x32", ALL_OUTS,
-                                       ["--strategy", "radix-k", "--radix", "4,2"]))
-        self.assert_fails(r, ["--radix", "4,2", "8", "6"])
-
-    def test_agreed_errors_exit_with_status_2(self):
-        # A bad input is exit status 2 without mpirun (test_cli.py). Every rank agrees on the
-        # error before any exchange, so every rank can end normally with that status instead
-        # of calling MPI_Abort (whose status is 1).
-        cases = [("missing rank file", self.per_rank(3)),
-                 ("bad --codec", self.mpirun(2, render_args("random:200:3", "32x32", ALL_OUTS,
-                                                            ["--codec", "zip"])))]
-        for name, r in cases:
-            with self.subTest(case=name):
-                self.assertEqual(r.returncode, 2, "expected exit status 2 (bad input)" +
-                                 r.describe())
-                self.assertNotIn("MPI_ABORT", r.stderr, "aborted instead of ending normally" +
-                                 r.describe())
-
-    def test_ranks_whose_data_differ_in_having_a_scalar(self):
-        # --color-by auto picks scalar colours for data with a scalar: rank 0's file has one
-        # (5 columns), rank 1's not (4 columns). The ranks must agree on one colouring (or
-        # refuse, saying why); they must not each pick their own and then fail somewhere else.
-        rng = random.Random(5)
-        write_npy(self.path("in", "p_0.npy"), [(rng.random(), rng.random(), rng.random(), 0.05,
-                                                rng.random()) for _ in range(50)])
-        write_npy(self.path("in", "p_1.npy"), [(rng.random(), rng.random(), rng.random(), 0.05)
-                                               for _ in range(50)])
-        self.inputs = tree(self.dir)
-        r = self.mpirun(2, render_args(os.path.join("in", "p_{rank}.npy"), "32x32",
-                                       [("--out", "o.png")], ["--color-by", "auto"]))
-        if r.returncode == 0:
-            self.assertEqual(sorted(tree(self.dir) - self.inputs), ["o.png"], r.describe())
-        else:
-            self.assert_fails(r, ["scalar"])
-            self.assertNotIn("vulkan device", r.stderr.lower(),
-                             "the error blames a step that did not fail" + r.describe())
-
-    def test_rank_that_dies_is_no_hang(self):
-        # Rank 1 is not vkinsitu at all and exits at once: the job must end, not hang.
-        r = run_command([MPIRUN] + MPIRUN_FLAGS + ["-np", "1", BIN] +
-                        render_args("random:200:3", "32x32", ALL_OUTS) +
-                        [":", "-np", "1", "sh", "-c", "exit 3"], self.dir, self.env)
-        RUNS["mpirun"] += 1
-        self.assert_fails(r, [])
-
-
-# ---------------------------------------------------------------------------------------------
-# 5. Per-rank inputs.
+# 4. Per-rank inputs.
 
 
 class PerRankFilesTest(MpiTestCase):
@@ -633,36 +346,6 @@ class PerRankFilesTest(MpiTestCase):
 
 
 # ---------------------------------------------------------------------------------------------
-
-
-def main():
-    global BIN, MPIRUN, MPIRUN_FLAGS
-    argv = sys.argv[1:]
-    BIN = argv.pop(0) if argv and not argv[0].startswith("-") else os.environ.get("VKINSITU_BIN")
-    # The launcher, if the next argument is one (an executable, not a test name).
-    if argv and not argv[0].startswith("-") and shutil.which(argv[0]):
-        MPIRUN = argv.pop(0)
-    else:
-        MPIRUN = os.environ.get("MPIEXEC") or shutil.which("mpirun")
-    if not BIN or not MPIRUN:
-        sys.exit("usage: test_mpi_render.py PATH_TO_VKINSITU [PATH_TO_MPIRUN] "
-                 "[unittest options]")
-    BIN = os.path.abspath(BIN)
-    if not os.access(BIN, os.X_OK):
-        sys.exit("test_mpi_render.py: %s is not an executable" % BIN)
-    if os.sep in MPIRUN:
-        MPIRUN = os.path.abspath(MPIRUN)
-    version = subprocess.run([MPIRUN, "--version"], capture_output=True, text=True,
-                             timeout=TIMEOUT_S)
-    if any(name in (version.stdout + version.stderr).lower() for name in ("open mpi", "openrte")):
-        MPIRUN_FLAGS = ["--oversubscribe"]
-    start = time.monotonic()
-    program = unittest.main(argv=[sys.argv[0]] + argv, verbosity=2, exit=False)
-    for seconds, name in sorted(DURATIONS, reverse=True):
-        print("  %6.1f s  %s" % (seconds, name), file=sys.stderr)
-    print("test_mpi_render: %d mpirun runs + %d single-rank runs in %.1f s" % (
-        RUNS["mpirun"], RUNS["single"], time.monotonic() - start), file=sys.stderr)
-    sys.exit(0 if program.result.wasSuccessful() else 1)
 
 
 if __name__ == "__main__":
