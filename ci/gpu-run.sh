@@ -16,7 +16,11 @@ out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests render billion interop accuracy pipelines demo} "
 B=${BUILD:-build-gpu}
-. ci/gpu-env.sh || exit 1
+if ! . ci/gpu-env.sh; then
+  # Without Vulkan only the CUDA-only steps can say something (gpu-suite.sh names which failed).
+  [[ $stages == *" tests "* ]] && OUT="$out" BUILD="$B" bash ci/gpu-suite.sh
+  exit 1
+fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"
 
