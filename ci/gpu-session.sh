@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# A whole GPU session's measurements in one call of ~9 minutes (a device call may run 10): each
+# stage of ci/gpu-run.sh under its own time limit, the most needed first, so that a call cut
+# short still brings back the stages before. The demo overhead runs for K = 10 only (the
+# issue's targets); set EVERY="1 10 100" for the whole sweep when a call has the time.
+#   OUT=... BUILD=build-gpu bash ci/gpu-session.sh      # log in $OUT/log.txt, results beside it
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export OUT=${OUT:-out} BUILD=${BUILD:-build-gpu} EVERY=${EVERY:-10}
+mkdir -p "$OUT"
+log=$OUT/log.txt
+for stage_limit in render-short:80 tests:150 demo:90 billion:50 interop:25 accuracy:60 \
+  pipelines:90; do
+  stage=${stage_limit%:*} limit=${stage_limit#*:}
+  # Without Vulkan only the tests stage can say something (its CUDA-only steps).
+  if [ "$stage" != tests ] && grep -q "no Vulkan device works" "$log" 2>/dev/null; then
+    echo "== $stage: skipped (no Vulkan device)" | tee -a "$log"
+    continue
+  fi
+  echo "== $stage (at most $limit s)" | tee -a "$log"
+  STAGES=$stage timeout "$limit" bash ci/gpu-run.sh >> "$log" 2>&1
+  status=$?
+  if [ $status -eq 124 ]; then
+    echo "== $stage: ran out of its $limit s" | tee -a "$log"
+  elif [ $status -ne 0 ]; then
+    echo "== $stage: exit status $status" | tee -a "$log"
+  fi
+done
+# The lines worth reading first.
+grep -hE "gpu-env|tests passed|Failed|fails alone|SUMMARY|no Vulkan|not found|exit status|ran out" "$log" |
+  head -40
