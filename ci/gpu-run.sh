@@ -11,7 +11,7 @@
 # bench_accuracy; pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead
 # (bench/demo_overhead.sh, 6M particles on the CUDA DEM).
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests render billion interop accuracy pipelines demo} "

@@ -5,7 +5,7 @@
 # issue's targets); set EVERY="1 10 100" for the whole sweep when a call has the time.
 #   OUT=... BUILD=build-gpu bash ci/gpu-session.sh      # log in $OUT/log.txt, results beside it
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 1
 export OUT=${OUT:-out} BUILD=${BUILD:-build-gpu} EVERY=${EVERY:-10}
 mkdir -p "$OUT"
 log=$OUT/log.txt

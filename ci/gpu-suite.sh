@@ -8,7 +8,7 @@
 #   3. bench_cuda_combine                (min GB/s vs cudaMemcpy D2D; target >= 0.8)
 # Output goes to $OUT (or out/). Exit status is non-zero if any step failed.
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 1
 build=${BUILD:-build-cuda}
 out=${OUT:-out}
 mkdir -p "$out"
