@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the GPU-machine scripts (gpu-run.sh, gpu-suite.sh) with $B set to the build folder:
 # unpacks the Vulkan loader and validation layer debs of .gl/, finds an NVIDIA ICD the loader
 # can use (machines of the pool keep it in different places, and one once had none where the
