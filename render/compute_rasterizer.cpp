@@ -27,11 +27,6 @@ static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
 
 constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
 
-template <class T>
-std::span<const std::byte> bytes_of(const std::vector<T>& v) {
-  return std::as_bytes(std::span<const T>(v));
-}
-
 // Grows `buffer` to hold at least `bytes`; contents are not kept.
 void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
   if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
@@ -237,11 +232,19 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
     if (!with_scalars) b.scalars = {};
     if (particles.global_index.empty()) b.ids = {};
     if (with_scalars) {
-      std::vector<float> scalars(particles.scalar.begin() + first,
-                                 particles.scalar.begin() + first + count);
       reserve(context_, b.scalars, std::max<uint64_t>(count, 1) * sizeof(float),
               vk::MemoryIntent::DeviceLocal);
-      b.scalars.upload(bytes_of(scalars));
+      // Narrowed straight into the staging memory, like the spheres: no host copy of the chunk.
+      b.scalars.upload_generated(
+          count * sizeof(float),
+          [&](std::span<std::byte> bytes, VkDeviceSize offset) {
+            float* out = reinterpret_cast<float*>(bytes.data());
+            const double* in = particles.scalar.data() + first + offset / sizeof(float);
+            parallel_for(bytes.size() / sizeof(float), [&](uint64_t begin, uint64_t end) {
+              for (uint64_t i = begin; i < end; ++i) out[i] = static_cast<float>(in[i]);
+            });
+          },
+          staging_);
       chunk.scalars = b.scalars.address();
     }
     if (!particles.global_index.empty()) {

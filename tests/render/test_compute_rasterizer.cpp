@@ -243,6 +243,7 @@ TEST_F(ComputeRasterizerTest, ChunkedUploadGivesTheSameImage) {
   p.spheres[6] = {0.4, 0.6, 0.5, 0.2};  // a footprint for the large pass
   FrameRequest r = full_request(p, 120, 90, View::Iso);
   r.want_depth = r.want_ids = true;
+  r.style.color_by = ColorBy::Scalar;  // each chunk uploads its own slice of the scalars
   for (bool global_ids : {false, true}) {
     if (global_ids)
       for (uint32_t i = 0; i < p.size(); ++i) p.global_index.push_back(3 * i + 1);
