@@ -9,7 +9,7 @@
 # compute-sanitizer, CUDA combine bench); render: the renderer table; billion: 10^9 particles
 # at 4096x4096; interop: zero copy vs copy-in per frame (bench_zero_copy); accuracy:
 # bench_accuracy; pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead
-# (bench/demo_overhead.sh, 6M particles on the CUDA DEM).
+# (bench/demo_overhead.sh, 6M particles on the CUDA DEM). Exit status 3: no Vulkan device works.
 set -uo pipefail
 cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
@@ -19,7 +19,7 @@ B=${BUILD:-build-gpu}
 if ! . ci/gpu-env.sh; then
   # Without Vulkan only the CUDA-only steps can say something (gpu-suite.sh names which failed).
   [[ $stages == *" tests "* ]] && OUT="$out" BUILD="$B" bash ci/gpu-suite.sh
-  exit 1
+  exit 3  # "no Vulkan device", told apart from a failed stage (gpu-session.sh skips the rest)
 fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"

@@ -10,13 +10,13 @@ cd "$(dirname "$0")/.." || exit 1
 export OUT=${OUT:-out} BUILD=${BUILD:-build-gpu} EVERY=${EVERY:-10}
 mkdir -p "$OUT"
 log=$OUT/log.txt
-: >"$log"  # a fresh log: a rerun must not see the last run's "no Vulkan"
-failed=0
+: >"$log"
+failed=0 vulkan=yes
 for stage_limit in render-short:80 tests:150 demo:90 billion:50 interop:25 accuracy:60 \
   pipelines:90; do
   stage=${stage_limit%:*} limit=${stage_limit#*:}
   # Without Vulkan only the tests stage can say something (its CUDA-only steps).
-  if [ "$stage" != tests ] && grep -q "no Vulkan device works" "$log" 2>/dev/null; then
+  if [ "$stage" != tests ] && [ $vulkan = no ]; then
     echo "== $stage: skipped (no Vulkan device)" | tee -a "$log"
     failed=1
     continue
@@ -25,13 +25,15 @@ for stage_limit in render-short:80 tests:150 demo:90 billion:50 interop:25 accur
   STAGES=$stage timeout "$limit" bash ci/gpu-run.sh >> "$log" 2>&1
   status=$?
   [ $status -eq 0 ] || failed=1
-  if [ $status -eq 124 ]; then
+  if [ $status -eq 3 ]; then
+    vulkan=no
+    echo "== $stage: no Vulkan device (the log says what it saw)" | tee -a "$log"
+  elif [ $status -eq 124 ]; then
     echo "== $stage: ran out of its $limit s" | tee -a "$log"
   elif [ $status -ne 0 ]; then
     echo "== $stage: exit status $status" | tee -a "$log"
   fi
 done
 # The lines worth reading first.
-grep -hE "gpu-env|tests passed|Failed|fails alone|SUMMARY|no Vulkan|not found|exit status|ran out" "$log" |
-  head -40
+grep -hE "gpu-env|tests passed|Failed|fails alone|SUMMARY|not found" "$log" | head -40
 exit $failed
