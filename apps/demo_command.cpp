@@ -90,7 +90,7 @@ int run_demo(const DemoFlags& flags) {
 #endif
   DemoFlags f = flags;
 #ifdef VKINSITU_HAVE_CUDA
-  if (machine.cuda && wants_cuda(f, true)) f.device = cuda_vulkan_device(f.device);
+  if (machine.cuda && wants_cuda(f, true, ranks->size())) f.device = cuda_vulkan_device(f.device);
 #endif
   const vk::DeviceInfo device = resolve_device(f.device);
   machine.gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
@@ -152,7 +152,8 @@ Run add_demo_command(CLI::App& app) {
   cmd->add_option("--device", f->device, "auto | gpu | cpu | INDEX (or VKINSITU_DEVICE)")
       ->capture_default_str();
   cmd->add_option("--backend", f->backend,
-                  "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, else cpu)");
+                  "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, one rank and "
+                  "no --async, else cpu)");
   cmd->add_option("--threads", f->threads, "DEM threads per rank (default: the cores per rank)");
   cmd->add_option("--camera", f->camera, "eye=x,y,z:target=x,y,z:up=x,y,z:fov=DEG");
   cmd->add_option("--view", f->view,

@@ -150,8 +150,9 @@ dem::DemConfig fluidized_bed(uint64_t particles) {
   return bed;
 }
 
-bool wants_cuda(const DemoFlags& f, bool cuda_machine) {
-  if (f.backend.empty()) return cuda_machine;
+bool wants_cuda(const DemoFlags& f, bool cuda_machine, int ranks) {
+  // The default is a run that works: the CUDA DEM has one rank and no snapshot to render from.
+  if (f.backend.empty()) return cuda_machine && ranks == 1 && !f.async;
   VKI_REQUIRE(f.backend == "cpu" || f.backend == "cuda", UsageError,
               "--backend " << f.backend << ": must be one of cpu|cuda");
   return f.backend == "cuda";
@@ -159,7 +160,7 @@ bool wants_cuda(const DemoFlags& f, bool cuda_machine) {
 
 DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
   DemoPlan plan;
-  plan.cuda = wants_cuda(f, machine.cuda);
+  plan.cuda = wants_cuda(f, machine.cuda, machine.ranks);
   if (plan.cuda) {
 #ifndef VKINSITU_HAVE_CUDA
     throw UsageError(

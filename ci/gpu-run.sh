@@ -26,6 +26,12 @@ ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (abo
 
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
+  # The example tests run the cmake the build was configured with (/usr/bin/cmake on Debian);
+  # the GPU machine has its own elsewhere on PATH.
+  cmake_here=$(grep -m1 '^CMAKE_COMMAND:INTERNAL=' "$B/CMakeCache.txt" | cut -d= -f2)
+  if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
+    ln -s "$(command -v cmake)" "$cmake_here" || echo "cannot link $cmake_here to this cmake"
+  fi
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     > "$out/ctest.txt" 2>&1
   tail -30 "$out/ctest.txt"
