@@ -119,7 +119,7 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--deferred-shading", f->deferred_shading,
                   "auto | on | off: pass 1 writes particle indices, shaded once per pixel after "
-                  "(auto: on CPU devices)")
+                  "(auto: on)")
       ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")

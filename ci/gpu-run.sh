@@ -64,11 +64,15 @@ if [[ $stages == *" render "* ]]; then
 fi
 if [[ $stages == *" render-short "* ]]; then
   echo "== renderer table, the target rows and the newest variants only (a short call)"
+  # Deferred shading is the default (auto): the "off" rows are the comparison.
   for args in "random:100000000 --size 4096x4096 --screen-bins off" \
-    "random:100000000 --size 4096x4096" "random:100000000 --size 4096x4096 --deferred-shading on" \
-    "random:100000000 --size 4096x4096 --shared-tiles on" "random:6000000" \
-    "random:6000000 --deferred-shading on" "random:6000000 --quality fast --splat-below 2" \
-    "random:6000000 --renderer graphics"; do
+    "random:100000000 --size 4096x4096" \
+    "random:100000000 --size 4096x4096 --screen-bins off --deferred-shading off" \
+    "random:100000000 --size 4096x4096 --screen-bins-x 16" \
+    "random:100000000 --size 4096x4096 --order morton --screen-bins off" "random:6000000" \
+    "random:6000000 --deferred-shading off" "random:6000000 --order morton" \
+    "random:6000000 --size 4096x4096 --screen-bins off" "random:6000000 --size 4096x4096" \
+    "random:6000000 --size 8192x2048" "random:6000000 --quality fast --splat-below 2"; do
     # shellcheck disable=SC2086  # the arguments are split on purpose
     "$B/bench/bench_render" --particles $args --repeat 5 | tee -a "$out/bench.jsonl"
   done

@@ -98,11 +98,13 @@ namespace {
 // The frame once `load` has given the rasterizer this rank's particles.
 SortLastFrame render_loaded(Transport& transport, vk::Context& context,
                             ComputeRasterizer& rasterizer, const FrameRequest& request,
-                            const SortLastOptions& options,
+                            const SortLastOptions& options, std::vector<uint32_t> rgba_storage,
                             const std::function<void(Frame&)>& load) {
   agree_same(transport, "the frame settings", frame_settings(request, options));
   SortLastFrame out;
   Frame& frame = out.frame;
+  frame.rgba = std::move(rgba_storage);
+  frame.rgba.clear();
   collectively(transport, "upload", [&] { load(frame); });
 
   const bool root = transport.rank() == options.composite.root;
@@ -146,15 +148,17 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
 
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
-                               const FrameRequest& request, const SortLastOptions& options) {
-  return render_loaded(transport, context, rasterizer, request, options,
+                               const FrameRequest& request, const SortLastOptions& options,
+                               std::vector<uint32_t> rgba_storage) {
+  return render_loaded(transport, context, rasterizer, request, options, std::move(rgba_storage),
                        [&](Frame& frame) { rasterizer.upload(share, request, frame); });
 }
 
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const SharedSpheres& share,
-                               const FrameRequest& request, const SortLastOptions& options) {
-  return render_loaded(transport, context, rasterizer, request, options,
+                               const FrameRequest& request, const SortLastOptions& options,
+                               std::vector<uint32_t> rgba_storage) {
+  return render_loaded(transport, context, rasterizer, request, options, std::move(rgba_storage),
                        [&](Frame& frame) { rasterizer.use_shared(share, request, frame); });
 }
 

@@ -55,13 +55,18 @@ std::string frame_settings(const FrameRequest& request, const SortLastOptions& o
 
 // Collective. `share` is this rank's particles (global_index set); every rank passes the same
 // request and options (checked: a disagreement is an error on every rank, before any exchange).
+// `rgba_storage` becomes the frame's RGBA vector, its capacity reused: a caller rendering frame
+// after frame passes an earlier frame's, so a large image's host memory is not faulted in again
+// each frame (glibc maps allocations above 32 MiB afresh every time).
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
-                               const FrameRequest& request, const SortLastOptions& options);
+                               const FrameRequest& request, const SortLastOptions& options,
+                               std::vector<uint32_t> rgba_storage = {});
 // The same, rendering `share` in place (zero copy: ComputeRasterizer::use_shared). Its IDs are
 // local indices; the caller orders the buffers' writes before the call and acquires them.
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const SharedSpheres& share,
-                               const FrameRequest& request, const SortLastOptions& options);
+                               const FrameRequest& request, const SortLastOptions& options,
+                               std::vector<uint32_t> rgba_storage = {});
 
 }  // namespace vki::composite

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstring>
 #include <numeric>
+#include <utility>
 
 #include "composite/sort_last.hpp"
 #include "insitu/config_file.hpp"
@@ -223,13 +224,14 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
     if (shared)
       cuda_->render(arrays_->count, request.style.scalar_range.value_or(std::pair{0.0, 1.0}),
                     [&](const SharedSpheres& spheres) {
-                      out = composite::render_sort_last(t, *context_, *rasterizer_, spheres,
-                                                        request, settings_.sort_last);
+                      out =
+                          composite::render_sort_last(t, *context_, *rasterizer_, spheres, request,
+                                                      settings_.sort_last, take_spare_rgba());
                     });
     else
 #endif
       out = composite::render_sort_last(t, *context_, *rasterizer_, particles_, request,
-                                        settings_.sort_last);
+                                        settings_.sort_last, take_spare_rgba());
   } catch (const std::exception& e) {
     // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
     throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),
@@ -249,18 +251,32 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   const std::string path = writes ? settings_.output.path(step) : "";
   agreed_step(t, "vki_visualize: writing the image", VKI_ERROR_IO, VKI_ERROR_IO, [&] {
-    if (!writer_) {
+    if (!writer_ || !writes) {
       if (writes) write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
+      keep_spare_rgba(std::move(out.frame.rgba));
+      // The previous frame's file: complete, or its failure reported now, after this frame has
+      // been handed over (post), so one failed file costs one file.
+      if (writer_) writer_->wait();
       return;
     }
-    // The previous frame's file: complete, or its failure reported now, after this frame has
-    // been handed over (post), so one failed file costs one file.
-    if (!writes) return writer_->wait();
-    writer_->post([path, rgba = std::move(out.frame.rgba), w = out.frame.width,
-                   h = out.frame.height] { write_png(path, rgba, w, h); });
+    writer_->post([this, path, rgba = std::move(out.frame.rgba), w = out.frame.width,
+                   h = out.frame.height]() mutable {
+      write_png(path, rgba, w, h);
+      keep_spare_rgba(std::move(rgba));
+    });
   });
   stats.write_ms = writes ? ms_since(write_start) : 0;
   copy_text(stats.output, path);
+}
+
+std::vector<uint32_t> Session::take_spare_rgba() {
+  std::lock_guard lock(spare_rgba_mutex_);
+  return std::exchange(spare_rgba_, {});
+}
+
+void Session::keep_spare_rgba(std::vector<uint32_t> rgba) {
+  std::lock_guard lock(spare_rgba_mutex_);
+  if (rgba.capacity() > spare_rgba_.capacity()) spare_rgba_ = std::move(rgba);
 }
 
 // The shared path numbers particles by local index; ID colours under MPI need global ones, so

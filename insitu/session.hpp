@@ -4,8 +4,10 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "composite/transport.hpp"
 #include "insitu/api_error.hpp"
@@ -47,6 +49,8 @@ class Session {
   void render_frame(int64_t step, vki_frame_stats& stats);
   void attach_cuda(const vki_particle_arrays& arrays);
   bool ids_need_host_copy() const;
+  std::vector<uint32_t> take_spare_rgba();
+  void keep_spare_rgba(std::vector<uint32_t> rgba);
 
   std::shared_ptr<composite::Transport> transport_;
   Settings settings_;
@@ -58,6 +62,10 @@ class Session {
   // shared_ptr: the type is complete only in CUDA builds.
   std::shared_ptr<CudaParticles> cuda_;
   bool cuda_copy_in_ = false;
+  // A written frame's RGBA vector, kept for the next frame's pixels (render_sort_last's
+  // rgba_storage); the writer thread hands it back, so it is declared before writer_.
+  std::mutex spare_rgba_mutex_;
+  std::vector<uint32_t> spare_rgba_;
   std::optional<BackgroundJob> writer_;  // write_in_background: encodes the root's PNGs
   std::string attach_error_;             // why nothing is attached, after a failed attach
   Particles particles_;                  // reused between frames

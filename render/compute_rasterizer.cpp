@@ -48,10 +48,7 @@ uint64_t segment_capacity(uint64_t particles) {
   return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
-bool use_deferred_shading(DeferredShading choice, const vk::DeviceInfo& info) {
-  if (choice != DeferredShading::Auto) return choice == DeferredShading::On;
-  return info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-}
+bool use_deferred_shading(DeferredShading choice) { return choice != DeferredShading::Off; }
 
 // `flag auto|on|off` into an enum with those three values.
 template <class Choice>
@@ -67,7 +64,7 @@ Choice parse_auto_on_off(const std::string& text, const char* flag) {
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
     : context_(context),
       options_(options),
-      deferred_(use_deferred_shading(options.deferred_shading, context.info())),
+      deferred_(use_deferred_shading(options.deferred_shading)),
       small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), {!deferred_})),
       large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), {!deferred_})),
       shade_pass_(context.pipeline(shaders::shade(), sizeof(uint64_t))),

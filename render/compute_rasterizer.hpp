@@ -38,8 +38,8 @@ SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles aut
 
 // Whether pass 1 writes index keys that a pass over the image then shades, once per pixel
 // (shaders/shade.comp), instead of shading every fragment that passes the early depth test.
-// Auto: on for CPU devices (lavapipe, where a shader's branches cost whether taken or not:
-// measured faster, docs/performance.md), off on GPUs until one measures it.
+// Auto: on (measured faster on lavapipe, where a shader's branches cost whether taken or not,
+// and on the H100, where pass 1 without the shading code runs faster: docs/performance.md).
 enum class DeferredShading { Auto, On, Off };
 DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
 

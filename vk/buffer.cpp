@@ -4,6 +4,7 @@
 #include <cstring>
 #include <utility>
 
+#include "util/parallel.hpp"
 #include "vk/check.hpp"
 #include "vk/context.hpp"
 
@@ -14,6 +15,14 @@ constexpr VkDeviceSize kStagingChunk = 64ull << 20;
 
 constexpr VkMemoryPropertyFlags kVisible =
     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+
+// Host copies of whole images and particle arrays run on all cores: one thread's memcpy reaches
+// a fraction of the host's memory bandwidth, and a 64 MiB frame is milliseconds of it.
+void copy_bytes(std::byte* to, const std::byte* from, size_t n) {
+  parallel_for(
+      n, [&](uint64_t begin, uint64_t end) { std::memcpy(to + begin, from + begin, end - begin); },
+      uint64_t{4} << 20);
+}
 
 // The first memory type allowed by `bits` that has all of `required` and none of `excluded`.
 int find_type(const VkPhysicalDeviceMemoryProperties& memory, uint32_t bits,
@@ -143,13 +152,13 @@ void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
       "upload of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
-    std::memcpy(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
+    copy_bytes(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
     return;
   }
   Buffer staging(*context_, std::min<VkDeviceSize>(bytes.size(), kStagingChunk),
                  MemoryIntent::Upload);
   copy_through(staging, offset, bytes.size(), [&](std::span<std::byte> chunk, VkDeviceSize at) {
-    std::memcpy(chunk.data(), bytes.data() + at, chunk.size());
+    copy_bytes(chunk.data(), bytes.data() + at, chunk.size());
   });
 }
 
@@ -190,7 +199,7 @@ void Buffer::read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offs
       "read of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
-    std::memcpy(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());
+    copy_bytes(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());
     return;
   }
   const VkDeviceSize chunk = std::min<VkDeviceSize>(bytes.size(), kStagingChunk);
@@ -204,7 +213,7 @@ void Buffer::read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offs
       barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     });
-    std::memcpy(bytes.data() + done, staging.mapped(), n);
+    copy_bytes(bytes.data() + done, static_cast<const std::byte*>(staging.mapped()), n);
   }
 }
 

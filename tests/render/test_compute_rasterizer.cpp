@@ -310,9 +310,8 @@ TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
       }
     }
   }
-  // Auto: on CPU devices only (docs/performance.md).
-  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).deferred_shading,
-            context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU);
+  // Auto: on, on every device (docs/performance.md).
+  EXPECT_TRUE(ComputeRasterizer(context()).render(p, r).deferred_shading);
   EXPECT_THROW(parse_deferred_shading("sometimes"), UsageError);
 }
 
