@@ -12,3 +12,5 @@ if(VKINSITU_TESTS)
   target_link_libraries(bench_accuracy PRIVATE vkinsitu_test_support nlohmann_json::nlohmann_json
                                                CLI11::CLI11)
 endif()
+add_executable(bench_readback bench_readback.cpp)
+target_link_libraries(bench_readback PRIVATE vkinsitu_vk nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -2,11 +2,12 @@
 # Everything docs/performance.md reports from a GPU machine, as one runner, from a build made
 # elsewhere (build-gpu/, configured on Debian 12 with CUDA on) and the Vulkan loader and validation
 # layer debs in .gl/ (see README, "Running on a GPU"). Results go to $OUT (or out/).
-#   STAGES="tests render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
+#   STAGES="tests readback render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
-# compute-sanitizer, CUDA combine bench); render: the renderer table; billion: 10^9 particles
+# compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
+# (bench_readback); render: the renderer table; billion: 10^9 particles
 # at 4096x4096; interop: zero copy vs copy-in per frame (bench_zero_copy); accuracy:
 # bench_accuracy; pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead
 # (bench/demo_overhead.sh, 6M particles on the CUDA DEM). Exit status 3: no Vulkan device works.
@@ -14,7 +15,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
 mkdir -p "$out"
-stages=" ${STAGES:-tests render billion interop accuracy pipelines demo} "
+stages=" ${STAGES:-tests readback render billion interop accuracy pipelines demo} "
 B=${BUILD:-build-gpu}
 if ! . ci/gpu-env.sh; then
   # Without Vulkan only the CUDA-only steps can say something (gpu-suite.sh names which failed).
@@ -32,10 +33,15 @@ if [[ $stages == *" tests "* ]]; then
   if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
     ln -s "$(command -v cmake)" "$cmake_here" || echo "cannot link $cmake_here to this cmake"
   fi
+  # TESTS_REGEX: only the tests it matches, and not gpu-suite.sh (a re-run after a fix).
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
-    > "$out/ctest.txt" 2>&1
+    ${TESTS_REGEX:+-R "$TESTS_REGEX"} > "$out/ctest.txt" 2>&1
   tail -30 "$out/ctest.txt"
-  OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
+  [ -n "${TESTS_REGEX:-}" ] || OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
+fi
+if [[ $stages == *" readback "* ]]; then
+  echo "== readback: GPU copy, host copy, page faults"
+  "$B/bench/bench_readback" --device gpu | tee -a "$out/readback.jsonl"
 fi
 if [[ $stages == *" render "* ]]; then
   echo "== renderer table"

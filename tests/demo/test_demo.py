@@ -33,8 +33,10 @@ TIMEOUT_S = 120
 BACKGROUND = bytes((26, 26, 26))
 # Small enough for lavapipe in a few seconds, long enough for the jets to move the bed.
 # --no-video: the frames are all a run writes, whether ffmpeg is installed or not.
+# The CPU DEM everywhere: the tests compare runs bit for bit (sync and async, 1 and 3 ranks),
+# and a CUDA machine's default for one synchronous rank is the CUDA DEM, whose rounding differs.
 SMALL = ["--particles", "2000", "--steps", "1500", "--every", "300", "--size", "200x160",
-         "--threads", "1", "--no-video"]
+         "--threads", "1", "--no-video", "--backend", "cpu"]
 FRAMES = ["frame_%06d.png" % s for s in range(0, 1501, 300)]
 
 
