@@ -33,12 +33,11 @@ if [[ $stages == *" tests "* ]]; then
   if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
     ln -s "$(command -v cmake)" "$cmake_here" || echo "cannot link $cmake_here to this cmake"
   fi
-  # TESTS_REGEX: only the tests it matches (a re-run after a fix); gpu-suite.sh's sanitizers
-  # and combine benchmark still run.
+  # TESTS_REGEX: only the tests it matches (a re-run after a fix); SUITE=0: not gpu-suite.sh.
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     ${TESTS_REGEX:+-R "$TESTS_REGEX"} > "$out/ctest.txt" 2>&1
   tail -30 "$out/ctest.txt"
-  OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
+  [ "${SUITE:-1}" = 0 ] || OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
 fi
 if [[ $stages == *" readback "* ]]; then
   echo "== readback: GPU copy, host copy, page faults"
