@@ -151,9 +151,10 @@ Run add_demo_command(CLI::App& app) {
   cmd->add_option("--out", f->out, "Directory for the frames (created)")->capture_default_str();
   cmd->add_option("--device", f->device, "auto | gpu | cpu | INDEX (or VKINSITU_DEVICE)")
       ->capture_default_str();
-  cmd->add_option("--backend", f->backend,
-                  "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, one rank and "
-                  "no --async, else cpu)");
+  cmd->add_option(
+      "--backend", f->backend,
+      "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, one rank and "
+      "no --async, else cpu)");
   cmd->add_option("--threads", f->threads, "DEM threads per rank (default: the cores per rank)");
   cmd->add_option("--camera", f->camera, "eye=x,y,z:target=x,y,z:up=x,y,z:fov=DEG");
   cmd->add_option("--view", f->view,
