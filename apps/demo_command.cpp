@@ -167,7 +167,7 @@ Run add_demo_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--codec", f->codec, "What travels: exact | sparse | compact")
       ->capture_default_str();
-  cmd->add_option("--pipeline", f->pipeline, "auto | gcg | gcc (ggg: not available yet)")
+  cmd->add_option("--pipeline", f->pipeline, "auto | gcg | gcc | ggg (CUDA combine over cuda-ipc)")
       ->capture_default_str();
   cmd->add_flag("--async", f->async,
                 "Render from a snapshot on a second thread while the simulation steps on");

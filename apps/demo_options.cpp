@@ -120,8 +120,6 @@ void set_style(const DemoFlags& f, vki_config& vis) {
   vis.codec = static_cast<vki_codec>(choose(f.codec, insitu::kCodecNames, "--codec"));
   vis.pipeline =
       static_cast<vki_pipeline>(choose(f.pipeline, insitu::kPipelineNames, "--pipeline"));
-  VKI_REQUIRE(vis.pipeline != VKI_PIPELINE_GGG, UsageError,
-              "--pipeline ggg: not available yet (needs the CUDA interop); use gcg or gcc");
 }
 
 void set_output(const DemoFlags& f, vki_config& vis) {
@@ -200,6 +198,9 @@ DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
   plan.vis.height = size.height;
   set_camera(f, plan.dem, plan.vis);
   set_style(f, plan.vis);
+  VKI_REQUIRE(plan.vis.pipeline != VKI_PIPELINE_GGG || machine.cuda, UsageError,
+              "--pipeline ggg combines with CUDA, and this run has none (it needs a CUDA build "
+              "and device); use gcg or gcc");
   set_output(f, plan.vis);
   plan.vis.every = static_cast<uint32_t>(plan.every);
   VKI_REQUIRE(f.device.size() < sizeof plan.vis.device, UsageError,

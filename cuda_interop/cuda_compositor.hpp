@@ -3,7 +3,7 @@
 // CudaKeyImage, and the composite is copied back for decode. Pipelines, by SortLastOptions:
 //   GCC — backend = CombineBackend::Cpu, transport host-mpi;
 //   GCG — compositor = cuda_compositor(context), transport host-mpi;
-//   GGG — compositor = cuda_compositor(context) over a GPU transport (not built yet).
+//   GGG — compositor = cuda_compositor(context) over a GPU transport (gpu_transports.hpp).
 // All give bit-identical images (tests/gpu/test_cuda_combine.cpp checks the combine).
 #pragma once
 

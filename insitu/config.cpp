@@ -92,10 +92,13 @@ Settings check_config(const vki_config& c) {
       composite::parse_strategy(checked_name("strategy", c.strategy, kStrategyNames));
   s.sort_last.composite.codec = composite::parse_codec(checked_name("codec", c.codec, kCodecNames));
   const std::string pipeline = checked_name("pipeline", c.pipeline, kPipelineNames);
+#ifndef VKINSITU_HAVE_CUDA
   if (pipeline == "ggg")
     throw ApiError(VKI_ERROR_UNSUPPORTED,
-                   "'pipeline' ggg needs the GPU transports and CUDA combine, which this build "
-                   "does not have yet; use gcg or gcc");
+                   "'pipeline' ggg combines with CUDA, and this build has no CUDA "
+                   "(VKINSITU_CUDA=OFF); use gcg or gcc");
+#endif
+  s.cuda_combine = pipeline == "ggg";
   s.sort_last.backend =
       pipeline == "gcc" ? composite::CombineBackend::Cpu : composite::CombineBackend::Vulkan;
   s.output = OutputPattern(text_field("output", c.output, sizeof c.output));

@@ -37,14 +37,15 @@ struct Settings {
   RenderStyle style;              // color_by is decided per frame when color_auto
   bool color_auto = false;
   composite::SortLastOptions sort_last;
+  bool cuda_combine = false;  // pipeline ggg: CUDA combine over the cuda-ipc transport
   OutputPattern output;
   uint32_t every = 1;
   bool write_in_background = false;
   vk::ContextOptions device;
 };
 
-// Throws ApiError (VKI_ERROR_INVALID_ARGUMENT, or VKI_ERROR_UNSUPPORTED for the GGG pipeline)
-// naming the config key, as in "'every' must be at least 1, got 0".
+// Throws ApiError (VKI_ERROR_INVALID_ARGUMENT, or VKI_ERROR_UNSUPPORTED for the GGG pipeline in
+// a build without CUDA) naming the config key, as in "'every' must be at least 1, got 0".
 Settings check_config(const vki_config& config);
 
 }  // namespace vki::insitu

@@ -11,6 +11,9 @@
 #include "io/png_writer.hpp"
 #include "util/clock.hpp"
 #ifdef VKINSITU_HAVE_CUDA
+#include "cuda_interop/cuda_compositor.hpp"
+#include "cuda_interop/gpu_transports.hpp"
+#include "cuda_interop/vulkan_device.hpp"
 #include "insitu/cuda_particles.hpp"
 #endif
 
@@ -31,6 +34,29 @@ void write_png(const std::string& path, const std::vector<uint32_t>& rgba, uint3
                uint32_t height) {
   write_png_rgba8(path, reinterpret_cast<const uint8_t*>(rgba.data()), width, height);
 }
+
+#ifdef VKINSITU_HAVE_CUDA
+// Pipeline ggg: this rank's CUDA device, by its local rank on the node, and Vulkan on the same
+// GPU ("auto" and "gpu" become its UUID; any other 'device' must name that GPU).
+int bind_cuda_device(vk::ContextOptions& device) {
+  if (cuda::cuda_device_count() == 0)
+    throw ApiError(VKI_ERROR_UNSUPPORTED,
+                   "'pipeline' ggg combines with CUDA, which finds no device here; use gcg or gcc");
+  const int cuda_device = cuda::bind_local_rank_device();
+  if (device.device == "auto" || device.device == "gpu")
+    device.device = cuda::vulkan_device_request(cuda_device);
+  return cuda_device;
+}
+
+void require_vulkan_on(const vk::Context& context, int cuda_device) {
+  const std::string cuda = cuda::vulkan_device_request(cuda_device);
+  if ("uuid:" + vk::uuid_string(context.info().uuid) != cuda)
+    throw ApiError(VKI_ERROR_UNSUPPORTED, "'pipeline' ggg: Vulkan renders on " +
+                                              context.info().name + ", which is not CUDA device " +
+                                              std::to_string(cuda_device) + " (" + cuda +
+                                              "); set 'device' to \"auto\"");
+}
+#endif
 
 void copy_text(char (&field)[VKI_PATH_MAX], const std::string& text) {
   std::strncpy(field, text.c_str(), VKI_PATH_MAX - 1);
@@ -53,19 +79,38 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
   std::strcpy(shared.device, "");
   shared.validation = 0;
   agree_same(t, "vki_initialize", "the configuration", describe_config(shared));
-  agreed_step(t, "vki_initialize: opening the Vulkan device", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE,
-              [&] {
-                if (settings_.write_in_background) writer_.emplace();
-                context_ = std::make_unique<vk::Context>(settings_.device);
-                rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
-                const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
-                if (pixels > rasterizer_->max_pixels())
-                  throw ApiError(VKI_ERROR_UNSUPPORTED,
-                                 "'image_size' " + std::to_string(settings_.width) + "x" +
-                                     std::to_string(settings_.height) + " exceeds what " +
-                                     context_->info().name + " renders in one key buffer (" +
-                                     std::to_string(rasterizer_->max_pixels()) + " pixels)");
-              });
+  agreed_step(
+      t, "vki_initialize: opening the Vulkan device", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE, [&] {
+        if (settings_.write_in_background) writer_.emplace();
+#ifdef VKINSITU_HAVE_CUDA
+        const int cuda_device = settings_.cuda_combine ? bind_cuda_device(settings_.device) : -1;
+#endif
+        context_ = std::make_unique<vk::Context>(settings_.device);
+        rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
+#ifdef VKINSITU_HAVE_CUDA
+        if (settings_.cuda_combine) require_vulkan_on(*context_, cuda_device);
+#endif
+        const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
+        if (pixels > rasterizer_->max_pixels())
+          throw ApiError(VKI_ERROR_UNSUPPORTED,
+                         "'image_size' " + std::to_string(settings_.width) + "x" +
+                             std::to_string(settings_.height) + " exceeds what " +
+                             context_->info().name + " renders in one key buffer (" +
+                             std::to_string(rasterizer_->max_pixels()) + " pixels)");
+      });
+  if (settings_.cuda_combine) open_cuda_combine();
+}
+
+// Pipeline ggg, once every rank has its device: the compositor, then the transport (collective).
+void Session::open_cuda_combine() {
+#ifdef VKINSITU_HAVE_CUDA
+  cuda_compositor_ = cuda::cuda_compositor(*context_);
+  try {
+    gpu_transport_ = cuda::open_gpu_transport("cuda-ipc", *transport_);
+  } catch (const composite::CollectiveError& e) {
+    throw ApiError(VKI_ERROR_DEVICE, std::string("vki_initialize: 'pipeline' ggg: ") + e.what());
+  }
+#endif
 }
 
 Session::~Session() = default;
@@ -218,20 +263,22 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   }
   stats.prepare_ms = ms_since(prepare_start);
 
+  composite::SortLastOptions options = settings_.sort_last;
+  if (cuda_compositor_.run) options.compositor = cuda_compositor_;
+  composite::Transport& messages = gpu_transport_ ? *gpu_transport_ : t;
   composite::SortLastFrame out;
   try {
 #ifdef VKINSITU_HAVE_CUDA
     if (shared)
       cuda_->render(arrays_->count, request.style.scalar_range.value_or(std::pair{0.0, 1.0}),
                     [&](const SharedSpheres& spheres) {
-                      out =
-                          composite::render_sort_last(t, *context_, *rasterizer_, spheres, request,
-                                                      settings_.sort_last, take_spare_rgba());
+                      out = composite::render_sort_last(messages, *context_, *rasterizer_, spheres,
+                                                        request, options, take_spare_rgba());
                     });
     else
 #endif
-      out = composite::render_sort_last(t, *context_, *rasterizer_, particles_, request,
-                                        settings_.sort_last, take_spare_rgba());
+      out = composite::render_sort_last(messages, *context_, *rasterizer_, particles_, request,
+                                        options, take_spare_rgba());
   } catch (const std::exception& e) {
     // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
     throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),

@@ -166,7 +166,6 @@ class Flags(DemoTest):
         (["--scalar-range", "x"], "--scalar-range"),
         (["--strategy", "ring"], "--strategy"),
         (["--codec", "jpeg"], "--codec"),
-        (["--pipeline", "ggg"], "--pipeline ggg"),
         (["--pipeline", "fast"], "--pipeline"),
         (["--out", ""], "--out"),
         (["--bogus"], "--bogus"),
@@ -216,6 +215,18 @@ class Mpi(DemoTest):
                 report = self.assert_run(self.demo(out, mode, ranks=RANKS), out)
                 self.assertEqual(report["ranks"], RANKS)
                 self.assert_same_frames("one", out)
+
+    def test_ggg_renders_what_gcg_renders_or_is_refused_without_cuda(self):
+        """GGG (CUDA combine over cuda-ipc) gives gcg's frames bit for bit; without a CUDA build
+        and device it is a flag error that says so, and writes nothing."""
+        r = self.demo("ggg", ["--pipeline", "ggg"], ranks=RANKS)
+        if r.returncode == 2 and "--pipeline ggg combines with CUDA" in r.stderr:
+            self.assertFalse(os.path.exists(os.path.join(self.dir, "ggg")), describe(r))
+            return
+        report = self.assert_run(r, "ggg")
+        self.assertEqual(report["ranks"], RANKS)
+        self.assert_run(self.demo("gcg", ["--pipeline", "gcg"], ranks=RANKS), "gcg")
+        self.assert_same_frames("gcg", "ggg")
 
 
 def main():

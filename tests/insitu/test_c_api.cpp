@@ -102,10 +102,20 @@ TEST(CApi, BadConfigValuesAreNamed) {
         << k.key << ": " << vki_last_error();
     EXPECT_EQ(ctx, nullptr);
   }
+  // GGG combines with CUDA: it opens where a CUDA device is, and is otherwise refused as
+  // unsupported, saying so (tests/gpu checks its images).
   vki_config c = small_config();
   c.pipeline = VKI_PIPELINE_GGG;
   vki_context* ctx = nullptr;
-  EXPECT_STATUS(VKI_ERROR_UNSUPPORTED, vki_initialize(&c, &ctx));
+  const vki_status status = vki_initialize(&c, &ctx);
+  if (status == VKI_OK) {
+    EXPECT_STATUS(VKI_OK, vki_finalize(ctx));
+    return;
+  }
+  EXPECT_EQ(status, VKI_ERROR_UNSUPPORTED) << vki_last_error();
+  EXPECT_NE(std::string(vki_last_error()).find("'pipeline' ggg"), std::string::npos)
+      << vki_last_error();
+  EXPECT_EQ(ctx, nullptr);
 }
 
 class Session : public ::testing::Test {
@@ -362,7 +372,7 @@ TEST(CApiConfigFile, ErrorsNameTheFileAndKey) {
       {R"({"validation": 1})", VKI_ERROR_INVALID_ARGUMENT, "'validation'"},
       {R"({"write_in_background": "yes"})", VKI_ERROR_INVALID_ARGUMENT, "'write_in_background'"},
       {R"({"output": "a_{frame}.png"})", VKI_ERROR_INVALID_ARGUMENT, "'output'"},
-      {R"({"pipeline": "ggg"})", VKI_ERROR_UNSUPPORTED, "'pipeline'"},
+      {R"({"pipeline": "gg"})", VKI_ERROR_INVALID_ARGUMENT, "'pipeline' must be one of"},
       {R"({"every": )", VKI_ERROR_INVALID_ARGUMENT, "not valid JSON"},
       {R"([1, 2])", VKI_ERROR_INVALID_ARGUMENT, "top level"},
   };
