@@ -37,7 +37,7 @@ struct DemoMachine {
   std::string device_name;      // the Vulkan device's
   unsigned ranks_per_node = 1;  // splits the cores between a node's ranks when --threads is absent
   int ranks = 1;
-  bool cuda = false;  // a CUDA build with a CUDA device: --backend cuda works and is the default
+  bool cuda = false;  // a CUDA build with a CUDA device: --backend cuda and --pipeline ggg work
 };
 
 // The backend --backend names, or the default: cuda on a CUDA machine when the run has one rank

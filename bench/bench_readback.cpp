@@ -70,8 +70,13 @@ int main(int argc, char** argv) {
   std::vector<uint64_t> mib{4, 64, 128};
   int repeat = 9;
   std::string device = "auto";
-  app.add_option("--mib", mib, "Image sizes in MiB")->delimiter(',')->capture_default_str();
-  app.add_option("--repeat", repeat, "Timed repeats (after one warm-up)")->capture_default_str();
+  app.add_option("--mib", mib, "Image sizes in MiB")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--repeat", repeat, "Timed repeats (after one warm-up)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -80,7 +85,7 @@ int main(int argc, char** argv) {
       const size_t bytes = size_t{m} << 20;
       Buffer image(context, bytes, MemoryIntent::DeviceLocal);
       Buffer cached(context, bytes, MemoryIntent::Readback);
-      Buffer coherent(context, bytes, MemoryIntent::Upload);
+      Buffer coherent(context, bytes, MemoryIntent::Upload);  // the type uploads stage through
       std::vector<std::byte> touched(bytes, std::byte{1});
       const auto* pinned = static_cast<const std::byte*>(cached.mapped());
       const auto gbps = [&](double ms) { return bytes / (ms * 1e6); };
@@ -91,6 +96,8 @@ int main(int argc, char** argv) {
           time_ms(repeat, [&] { std::memcpy(touched.data(), pinned, bytes); });
       j["host_copy_all_cores_ms"] =
           time_ms(repeat, [&] { copy_on_all_cores(touched.data(), pinned, bytes); });
+      // "fresh": a new vector, zero-filled (where its pages fault in) and freed, as a frame
+      // allocated per call is.
       j["host_copy_into_fresh_ms"] = time_ms(repeat, [&] {
         std::vector<std::byte> fresh(bytes);
         copy_on_all_cores(fresh.data(), pinned, bytes);

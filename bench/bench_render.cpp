@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--deferred-shading", deferred_shading,
-                 "auto | on | off (shade once per pixel after pass 1; auto: on CPU devices)")
+                 "auto | on | off (shade once per pixel after pass 1; auto: on)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,

@@ -3,7 +3,9 @@
 # steps (K in 1, 10, 100) at 1024x1024 and 8192x2048, synchronous and --async; prints a markdown
 # table. Usage: bench/demo_overhead.sh [VKINSITU_BINARY] [extra demo flags...]
 # Environment: STEPS (default 200), PARTICLES (default: the demo's for the device), LAUNCH (e.g.
-# "mpirun -np 4" to run distributed), SIZES, EVERY, MODES to narrow the sweep.
+# "mpirun -np 4" to run distributed), SIZES, EVERY, MODES to narrow the sweep. On a CUDA machine
+# pass --backend: its default is cuda for one synchronous rank but cpu with --async, so the two
+# modes would step different DEMs.
 set -euo pipefail
 bin=${1:-build/apps/vkinsitu}
 shift || true

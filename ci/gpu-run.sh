@@ -16,6 +16,7 @@ cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests readback render billion interop accuracy pipelines demo} "
+status=0  # non-zero when the tests failed (a benchmark's failure shows in its output)
 B=${BUILD:-build-gpu}
 if ! . ci/gpu-env.sh; then
   # Without Vulkan only the CUDA-only steps can say something (gpu-suite.sh names which failed).
@@ -31,13 +32,16 @@ if [[ $stages == *" tests "* ]]; then
   # the GPU machine has its own elsewhere on PATH.
   cmake_here=$(grep -m1 '^CMAKE_COMMAND:INTERNAL=' "$B/CMakeCache.txt" | cut -d= -f2)
   if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
-    ln -s "$(command -v cmake)" "$cmake_here" || echo "cannot link $cmake_here to this cmake"
+    mkdir -p "$(dirname "$cmake_here")" && ln -sf "$(command -v cmake)" "$cmake_here" ||
+      echo "cannot link $cmake_here to this cmake"
   fi
   # TESTS_REGEX: only the tests it matches (a re-run after a fix); SUITE=0: not gpu-suite.sh.
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
-    ${TESTS_REGEX:+-R "$TESTS_REGEX"} > "$out/ctest.txt" 2>&1
+    ${TESTS_REGEX:+-R "$TESTS_REGEX"} > "$out/ctest.txt" 2>&1 || status=1
   tail -30 "$out/ctest.txt"
-  [ "${SUITE:-1}" = 0 ] || OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh
+  if [ "${SUITE:-1}" != 0 ]; then
+    OUT="$out" BUILD="$B" GPU_CTEST=0 bash ci/gpu-suite.sh || status=1
+  fi
 fi
 if [[ $stages == *" readback "* ]]; then
   echo "== readback: GPU copy, host copy, page faults"
@@ -46,14 +50,14 @@ fi
 if [[ $stages == *" render "* ]]; then
   echo "== renderer table"
   # The 100M rows first: the issue's target, and what a short call must not miss.
-  for args in "--screen-bins off" "" "--shared-tiles on" "--deferred-shading on" \
-    "--shared-tiles on --deferred-shading on" "--screen-bins-x 64" "--screen-bins-x 16" \
+  for args in "--screen-bins off" "" "--shared-tiles on" "--deferred-shading off" \
+    "--shared-tiles on --deferred-shading off" "--screen-bins-x 64" "--screen-bins-x 16" \
     "--order morton --screen-bins off" "--order morton" "--order morton --shared-tiles on"; do
     # shellcheck disable=SC2086
     "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 5 |
       tee -a "$out/bench.jsonl"
   done
-  for args in "random:6000000" "random:6000000 --deferred-shading on" \
+  for args in "random:6000000" "random:6000000 --deferred-shading off" \
     "random:6000000 --screen-bins on" "random:6000000 --order morton" \
     "random:6000000 --quality fast --splat-below 2" "random:6000000 --renderer graphics" \
     "random:1000000" "random:1000000 --renderer graphics" "random:1000 --size 4096x4096" \
@@ -61,7 +65,7 @@ if [[ $stages == *" render "* ]]; then
     "random:1000 --size 4096x4096 --renderer graphics" \
     "random:6000000 --size 4096x4096 --screen-bins off" "random:6000000 --size 4096x4096" \
     "random:6000000 --size 4096x4096 --shared-tiles on" \
-    "random:6000000 --size 4096x4096 --deferred-shading on" "random:6000000 --size 8192x2048" \
+    "random:6000000 --size 4096x4096 --deferred-shading off" "random:6000000 --size 8192x2048" \
     "random:6000000 --size 8192x2048 --shared-tiles on"; do
     # shellcheck disable=SC2086  # the arguments are split on purpose
     "$B/bench/bench_render" --particles $args --repeat 15 | tee -a "$out/bench.jsonl"
@@ -109,3 +113,4 @@ if [[ $stages == *" demo "* ]]; then
   PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh "$B/apps/vkinsitu" \
     --backend cuda --write sync | tee "$out/demo_overhead_sync_write.md"
 fi
+exit $status

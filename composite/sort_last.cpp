@@ -103,12 +103,14 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
   agree_same(transport, "the frame settings", frame_settings(request, options));
   SortLastFrame out;
   Frame& frame = out.frame;
-  frame.rgba = std::move(rgba_storage);
-  frame.rgba.clear();
-  collectively(transport, "upload", [&] { load(frame); });
-
   const bool root = transport.rank() == options.composite.root;
   const bool decode_here = !options.composite.gather || root;
+  // Kept at its size, so resolve's resize neither zero-fills nor faults it in: the readback
+  // then overwrites every pixel. A rank that decodes no colour has none.
+  frame.rgba = std::move(rgba_storage);
+  if (!decode_here || !request.want_rgba) frame.rgba.clear();
+  collectively(transport, "upload", [&] { load(frame); });
+
   if (request.want_rgba || request.want_depth) {
     rasterizer.render_keys(request, Payload::Color, frame);
     out.color = composite_keys(transport, context, rasterizer, request, options, options.composite,

@@ -3,6 +3,8 @@
 // where starting threads would cost more than the loop.
 #pragma once
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <thread>
@@ -10,9 +12,16 @@
 
 namespace vki {
 
+// The cores this process may run on: under mpirun with binding, a rank's own, not the node's.
+inline unsigned usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
 template <class Body>  // body(begin, end)
 void parallel_for(uint64_t n, const Body& body, uint64_t min_per_thread = 1 << 16) {
-  const uint64_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const uint64_t cores = usable_cores();
   const uint64_t threads =
       std::clamp<uint64_t>(n / min_per_thread, 1, std::min<uint64_t>(cores, 16));
   if (threads == 1) {

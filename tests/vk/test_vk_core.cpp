@@ -37,6 +37,22 @@ TEST_F(VkCore, BufferRoundTripsForEveryIntent) {
   }
 }
 
+// Copies of several MiB run on all cores (vk/buffer.cpp): an odd size at an odd offset, split
+// into ranges that start and end anywhere, must still land byte for byte.
+TEST_F(VkCore, LargeOddCopiesRoundTripOnEveryCore) {
+  const size_t bytes = (size_t{9} << 20) + 3, offset = 5;
+  std::vector<std::byte> data(bytes);
+  for (size_t i = 0; i < bytes; ++i) data[i] = std::byte(uint8_t(i * 131 + (i >> 20)));
+  for (vk::MemoryIntent intent : {vk::MemoryIntent::DeviceLocal, vk::MemoryIntent::Readback}) {
+    vk::Buffer buffer(context(), bytes + offset, intent);
+    buffer.upload(data, offset);
+    std::vector<std::byte> back(bytes);
+    vk::Buffer staging;
+    buffer.read(back, staging, offset);
+    EXPECT_TRUE(back == data);
+  }
+}
+
 TEST_F(VkCore, GpuCopyBetweenBuffersIsSeenAfterSubmit) {
   std::vector<uint64_t> data(4096);
   std::iota(data.begin(), data.end(), 1ull << 40);
