@@ -18,6 +18,7 @@
 #include "apps/demo_visualizer.hpp"
 #ifdef VKINSITU_HAVE_CUDA
 #include "apps/demo_cuda.hpp"
+#include "cuda_interop/vulkan_device.hpp"
 #endif
 #include "util/clock.hpp"
 #include "util/error.hpp"
@@ -86,11 +87,13 @@ int run_demo(const DemoFlags& flags) {
   std::unique_ptr<DemoRanks> ranks = open_ranks(flags.async);
   DemoMachine machine;
 #ifdef VKINSITU_HAVE_CUDA
-  machine.cuda = cuda_machine();
+  machine.cuda = ranks->all(cuda_machine());
 #endif
   DemoFlags f = flags;
 #ifdef VKINSITU_HAVE_CUDA
   if (machine.cuda && wants_cuda(f, true, ranks->size())) f.device = cuda_vulkan_device(f.device);
+  // GGG combines on the CUDA device current at initialize: one per rank, by local rank.
+  if (machine.cuda && f.pipeline == "ggg") cuda::bind_local_rank_device();
 #endif
   const vk::DeviceInfo device = resolve_device(f.device);
   machine.gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);

@@ -37,4 +37,12 @@ int bind_local_rank_device() {
   return device;
 }
 
+int current_device() {
+  int device = 0;
+  VKI_CUDA_CHECK(cudaGetDevice(&device));
+  return device;
+}
+
+void make_current(int device) { VKI_CUDA_CHECK(cudaSetDevice(device)); }
+
 }  // namespace vki::cuda

@@ -21,4 +21,9 @@ int cuda_device_count();
 // sharing GPUs round-robin otherwise. Returns the device. Throws Error when CUDA has no device.
 int bind_local_rank_device();
 
+// The calling thread's current CUDA device, and making `device` current on the calling thread
+// (the CUDA runtime keeps one per thread). Throw Error when CUDA fails.
+int current_device();
+void make_current(int device);
+
 }  // namespace vki::cuda

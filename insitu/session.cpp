@@ -11,8 +11,10 @@
 #include "io/png_writer.hpp"
 #include "util/clock.hpp"
 #ifdef VKINSITU_HAVE_CUDA
+#include <unistd.h>
+
 #include "cuda_interop/cuda_compositor.hpp"
-#include "cuda_interop/gpu_transports.hpp"
+#include "cuda_interop/cuda_ipc_transport.hpp"
 #include "cuda_interop/vulkan_device.hpp"
 #include "insitu/cuda_particles.hpp"
 #endif
@@ -36,13 +38,14 @@ void write_png(const std::string& path, const std::vector<uint32_t>& rgba, uint3
 }
 
 #ifdef VKINSITU_HAVE_CUDA
-// Pipeline ggg: this rank's CUDA device, by its local rank on the node, and Vulkan on the same
-// GPU ("auto" and "gpu" become its UUID; any other 'device' must name that GPU).
-int bind_cuda_device(vk::ContextOptions& device) {
+// Pipeline ggg combines on the CUDA device current at vki_initialize (the simulation's choice),
+// and Vulkan renders on the same GPU: "auto" and "gpu" become its UUID (so VKINSITU_DEVICE does
+// not apply), any other 'device' must name it.
+int use_current_cuda_device(vk::ContextOptions& device) {
   if (cuda::cuda_device_count() == 0)
     throw ApiError(VKI_ERROR_UNSUPPORTED,
                    "'pipeline' ggg combines with CUDA, which finds no device here; use gcg or gcc");
-  const int cuda_device = cuda::bind_local_rank_device();
+  const int cuda_device = cuda::current_device();
   if (device.device == "auto" || device.device == "gpu")
     device.device = cuda::vulkan_device_request(cuda_device);
   return cuda_device;
@@ -55,6 +58,28 @@ void require_vulkan_on(const vk::Context& context, int cuda_device) {
                                               context.info().name + ", which is not CUDA device " +
                                               std::to_string(cuda_device) + " (" + cuda +
                                               "); set 'device' to \"auto\"");
+}
+
+// The CUDA runtime's current device is per thread, and a frame's call may come from another.
+void make_cuda_device_current(int device) {
+  try {
+    cuda::make_current(device);
+  } catch (const std::exception& e) {
+    throw ApiError(VKI_ERROR_DEVICE, e.what());
+  }
+}
+
+// Collective: cuda-ipc reaches the GPUs of one node only.
+void require_one_node(composite::Transport& t) {
+  char name[256] = {};
+  gethostname(name, sizeof name - 1);
+  const std::vector<std::string> nodes = t.all_gather(name);
+  for (const std::string& node : nodes)
+    if (node != nodes.front())
+      throw ApiError(VKI_ERROR_UNSUPPORTED,
+                     "vki_initialize: 'pipeline' ggg runs over cuda-ipc, between the ranks of one "
+                     "node, and these ranks run on " +
+                         nodes.front() + " and " + node + "; use gcg or gcc");
 }
 #endif
 
@@ -79,37 +104,30 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
   std::strcpy(shared.device, "");
   shared.validation = 0;
   agree_same(t, "vki_initialize", "the configuration", describe_config(shared));
-  agreed_step(
-      t, "vki_initialize: opening the Vulkan device", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE, [&] {
-        if (settings_.write_in_background) writer_.emplace();
+  agreed_step(t, "vki_initialize: opening the devices", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE, [&] {
+    if (settings_.write_in_background) writer_.emplace();
 #ifdef VKINSITU_HAVE_CUDA
-        const int cuda_device = settings_.cuda_combine ? bind_cuda_device(settings_.device) : -1;
+    if (settings_.cuda_combine) cuda_device_ = use_current_cuda_device(settings_.device);
 #endif
-        context_ = std::make_unique<vk::Context>(settings_.device);
-        rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
+    context_ = std::make_unique<vk::Context>(settings_.device);
+    rasterizer_ = std::make_unique<ComputeRasterizer>(*context_);
 #ifdef VKINSITU_HAVE_CUDA
-        if (settings_.cuda_combine) require_vulkan_on(*context_, cuda_device);
+    if (settings_.cuda_combine) {
+      require_vulkan_on(*context_, cuda_device_);
+      cuda_compositor_ = cuda::cuda_compositor(*context_);
+      gpu_transport_ = cuda::make_cuda_ipc_transport(t);
+    }
 #endif
-        const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
-        if (pixels > rasterizer_->max_pixels())
-          throw ApiError(VKI_ERROR_UNSUPPORTED,
-                         "'image_size' " + std::to_string(settings_.width) + "x" +
-                             std::to_string(settings_.height) + " exceeds what " +
-                             context_->info().name + " renders in one key buffer (" +
-                             std::to_string(rasterizer_->max_pixels()) + " pixels)");
-      });
-  if (settings_.cuda_combine) open_cuda_combine();
-}
-
-// Pipeline ggg, once every rank has its device: the compositor, then the transport (collective).
-void Session::open_cuda_combine() {
+    const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
+    if (pixels > rasterizer_->max_pixels())
+      throw ApiError(VKI_ERROR_UNSUPPORTED,
+                     "'image_size' " + std::to_string(settings_.width) + "x" +
+                         std::to_string(settings_.height) + " exceeds what " +
+                         context_->info().name + " renders in one key buffer (" +
+                         std::to_string(rasterizer_->max_pixels()) + " pixels)");
+  });
 #ifdef VKINSITU_HAVE_CUDA
-  cuda_compositor_ = cuda::cuda_compositor(*context_);
-  try {
-    gpu_transport_ = cuda::open_gpu_transport("cuda-ipc", *transport_);
-  } catch (const composite::CollectiveError& e) {
-    throw ApiError(VKI_ERROR_DEVICE, std::string("vki_initialize: 'pipeline' ggg: ") + e.what());
-  }
+  if (settings_.cuda_combine) require_one_node(t);
 #endif
 }
 
@@ -191,6 +209,9 @@ void Session::visualize(int64_t step, const ApiError* call_error, vki_frame_stat
               [&] {
                 if (call_error) throw *call_error;
                 VKI_REQUIRE(step >= 0, UsageError, "step must be at least 0, got " << step);
+#ifdef VKINSITU_HAVE_CUDA
+                if (cuda_device_ >= 0) make_cuda_device_current(cuda_device_);
+#endif
                 if (arrays_) return;
                 throw ApiError(
                     VKI_ERROR_INVALID_STATE,

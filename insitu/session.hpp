@@ -48,7 +48,6 @@ class Session {
  private:
   void render_frame(int64_t step, vki_frame_stats& stats);
   void attach_cuda(const vki_particle_arrays& arrays);
-  void open_cuda_combine();
   bool ids_need_host_copy() const;
   std::vector<uint32_t> take_spare_rgba();
   void keep_spare_rgba(std::vector<uint32_t> rgba);
@@ -57,8 +56,10 @@ class Session {
   Settings settings_;
   std::unique_ptr<vk::Context> context_;
   std::unique_ptr<ComputeRasterizer> rasterizer_;
-  // Pipeline ggg: the CUDA combine (its shared key buffers go before context_) and the cuda-ipc
-  // transport its messages take (controlled over transport_).
+  // Pipeline ggg: the CUDA device it combines on (made current on the thread of each frame), the
+  // CUDA combine (its shared key buffers go before context_) and the cuda-ipc transport its
+  // messages take (controlled over transport_).
+  int cuda_device_ = -1;
   composite::KeyCompositor cuda_compositor_;
   std::unique_ptr<composite::Transport> gpu_transport_;
   std::unique_ptr<ParticleBuffers> buffers_;

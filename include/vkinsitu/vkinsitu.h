@@ -75,8 +75,8 @@ typedef enum vki_codec {
 
 /* Where compositing runs (DESIGN.md): GCG = host-mpi transport + Vulkan combine, GCC = host-mpi
  * + CPU combine, GGG = CUDA combine over the cuda-ipc transport (ranks of one node, also sharing
- * a GPU; each rank binds the CUDA device of its local rank and renders there; VKI_ERROR_UNSUPPORTED
- * without a CUDA build or device). AUTO is GCG. */
+ * a GPU; each rank combines on the CUDA device current at vki_initialize and renders there;
+ * VKI_ERROR_UNSUPPORTED without a CUDA build or device, or across nodes). AUTO is GCG. */
 typedef enum vki_pipeline {
   VKI_PIPELINE_AUTO = 0,
   VKI_PIPELINE_GCG = 1,

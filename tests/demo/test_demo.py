@@ -225,7 +225,9 @@ class Mpi(DemoTest):
             return
         report = self.assert_run(r, "ggg")
         self.assertEqual(report["ranks"], RANKS)
-        self.assert_run(self.demo("gcg", ["--pipeline", "gcg"], ranks=RANKS), "gcg")
+        # GGG renders on the CUDA GPU whatever VKINSITU_DEVICE says: so must the comparison.
+        gcg = self.demo("gcg", ["--pipeline", "gcg", "--device", "gpu"], ranks=RANKS)
+        self.assert_run(gcg, "gcg")
         self.assert_same_frames("gcg", "ggg")
 
 

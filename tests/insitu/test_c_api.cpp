@@ -103,12 +103,13 @@ TEST(CApi, BadConfigValuesAreNamed) {
     EXPECT_EQ(ctx, nullptr);
   }
   // GGG combines with CUDA: it opens where a CUDA device is, and is otherwise refused as
-  // unsupported, saying so (tests/gpu checks its images).
+  // unsupported, saying so (tests/demo's 3-rank test compares its images with gcg's).
   vki_config c = small_config();
   c.pipeline = VKI_PIPELINE_GGG;
   vki_context* ctx = nullptr;
   const vki_status status = vki_initialize(&c, &ctx);
   if (status == VKI_OK) {
+    ASSERT_NE(ctx, nullptr);
     EXPECT_STATUS(VKI_OK, vki_finalize(ctx));
     return;
   }
