@@ -1,5 +1,7 @@
 #include "cuda_interop/cuda_ipc_transport.hpp"
 
+#include <unistd.h>
+
 #include <memory>
 #include <vector>
 
@@ -135,6 +137,17 @@ class CudaIpcTransport : public DeviceTransport {
 
 std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control) {
   return std::make_unique<CudaIpcTransport>(control);
+}
+
+std::string ranks_on_several_nodes(composite::Transport& control) {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  const std::vector<std::string> hosts = control.all_gather(host);
+  for (const std::string& other : hosts)
+    if (other != hosts.front())
+      return "the ranks run on several nodes (" + hosts.front() + ", " + other +
+             "), and CUDA IPC reaches the GPUs of one node only";
+  return "";
 }
 
 }  // namespace vki::cuda

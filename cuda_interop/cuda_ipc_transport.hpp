@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "composite/transport.hpp"
 
@@ -13,5 +14,9 @@ namespace vki::cuda {
 
 // Not collective; `control` must outlive the result.
 std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control);
+
+// Collective over `control`: empty when every rank runs on one host, otherwise which hosts they
+// run on (CUDA IPC reaches the GPUs of one node only). The same answer on every rank.
+std::string ranks_on_several_nodes(composite::Transport& control);
 
 }  // namespace vki::cuda

@@ -40,6 +40,8 @@ std::unique_ptr<composite::Transport> open_gpu_transport(const std::string& name
 #ifdef VKINSITU_GPU_CUDA_AWARE_MPI
   if (name == "cuda-aware-mpi") return open_cuda_aware_mpi_transport(control);
 #endif
+  const std::string nodes = ranks_on_several_nodes(control);
+  if (!nodes.empty()) throw composite::CollectiveError("--transport cuda-ipc: " + nodes);
   std::unique_ptr<composite::Transport> ipc;
   composite::collectively(control, "opening --transport cuda-ipc",
                           [&] { ipc = make_cuda_ipc_transport(control); });

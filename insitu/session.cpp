@@ -11,8 +11,6 @@
 #include "io/png_writer.hpp"
 #include "util/clock.hpp"
 #ifdef VKINSITU_HAVE_CUDA
-#include <unistd.h>
-
 #include "cuda_interop/cuda_compositor.hpp"
 #include "cuda_interop/cuda_ipc_transport.hpp"
 #include "cuda_interop/vulkan_device.hpp"
@@ -69,18 +67,6 @@ void make_cuda_device_current(int device) {
   }
 }
 
-// Collective: cuda-ipc reaches the GPUs of one node only.
-void require_one_node(composite::Transport& t) {
-  char name[256] = {};
-  gethostname(name, sizeof name - 1);
-  const std::vector<std::string> nodes = t.all_gather(name);
-  for (const std::string& node : nodes)
-    if (node != nodes.front())
-      throw ApiError(VKI_ERROR_UNSUPPORTED,
-                     "vki_initialize: 'pipeline' ggg runs over cuda-ipc, between the ranks of one "
-                     "node, and these ranks run on " +
-                         nodes.front() + " and " + node + "; use gcg or gcc");
-}
 #endif
 
 void copy_text(char (&field)[VKI_PATH_MAX], const std::string& text) {
@@ -127,7 +113,12 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
                          std::to_string(rasterizer_->max_pixels()) + " pixels)");
   });
 #ifdef VKINSITU_HAVE_CUDA
-  if (settings_.cuda_combine) require_one_node(t);
+  if (settings_.cuda_combine) {
+    const std::string nodes = cuda::ranks_on_several_nodes(t);
+    if (!nodes.empty())
+      throw ApiError(VKI_ERROR_UNSUPPORTED, "vki_initialize: 'pipeline' ggg runs over cuda-ipc: " +
+                                                nodes + "; use gcg or gcc");
+  }
 #endif
 }
 

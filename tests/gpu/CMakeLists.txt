@@ -22,6 +22,12 @@ if(VKINSITU_CUDA)
                                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
   endfunction()
 
+  # cuda-ipc's one-node rule: host code only, so it runs without a GPU too.
+  add_executable(test_cuda_ipc_nodes test_cuda_ipc_nodes.cpp)
+  target_link_libraries(test_cuda_ipc_nodes PRIVATE vkinsitu_cuda GTest::gtest_main)
+  target_include_directories(test_cuda_ipc_nodes PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(test_cuda_ipc_nodes)
+
   vkinsitu_gpu_test(test_cuda_interop test_cuda_interop.cpp simulation_kernels.cu)
   vkinsitu_gpu_test(test_cuda_combine test_cuda_combine.cpp)
   vkinsitu_gpu_test(test_cuda_pipelines test_cuda_pipelines.cpp)
