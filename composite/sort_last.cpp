@@ -108,14 +108,15 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
   // Kept at its size, so resolve's resize neither zero-fills nor faults it in: the readback
   // then overwrites every pixel. A rank that decodes no colour has none.
   frame.rgba = std::move(rgba_storage);
-  if (!decode_here || !request.want_rgba) frame.rgba.clear();
+  if (!decode_here || !request.want_rgba || options.rgba_readback == Readback::Later)
+    frame.rgba.clear();
   collectively(transport, "upload", [&] { load(frame); });
 
   if (request.want_rgba || request.want_depth) {
     rasterizer.render_keys(request, Payload::Color, frame);
     out.color = composite_keys(transport, context, rasterizer, request, options, options.composite,
                                frame.counts.in_view() == 0);
-    if (decode_here) rasterizer.resolve(request, frame);
+    if (decode_here) rasterizer.resolve(request, frame, options.rgba_readback);
   }
   if (request.want_ids) {
     CompositeOptions ids = options.composite;

@@ -33,6 +33,9 @@ struct SortLastOptions {
   CompositeOptions composite;
   CombineBackend backend = CombineBackend::Vulkan;
   KeyCompositor compositor;  // overrides `backend` when its `run` is set
+  // Later: the decoded RGBA stays on the device for the caller (ComputeRasterizer::read_rgba),
+  // and the frame's rgba is empty. A rank's own choice, not agreed.
+  Readback rgba_readback = Readback::Now;
 };
 
 struct RankReport {  // what one rank did, for the root's statistics

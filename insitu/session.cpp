@@ -220,6 +220,9 @@ void Session::visualize(int64_t step, const ApiError* call_error, vki_frame_stat
 
 void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   composite::Transport& t = *transport_;
+  const Clock::time_point wait_start = Clock::now();
+  if (writer_) finish_background_write();
+  const double wait_ms = ms_since(wait_start);
 #ifdef VKINSITU_HAVE_CUDA
   // The simulation's CUDA work is not vkinsitu's time: wait for it before the clock starts.
   if (cuda_)
@@ -275,9 +278,15 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   }
   stats.prepare_ms = ms_since(prepare_start);
 
+  const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   composite::SortLastOptions options = settings_.sort_last;
   if (cuda_compositor_.run) options.compositor = cuda_compositor_;
+  // Pixels nobody writes are not read back; the background writer reads its own off the device.
+  if (writer_ || !writes) options.rgba_readback = Readback::Later;
   composite::Transport& messages = gpu_transport_ ? *gpu_transport_ : t;
+  const auto rgba_storage = [&] {
+    return options.rgba_readback == Readback::Now ? take_spare_rgba() : std::vector<uint32_t>{};
+  };
   composite::SortLastFrame out;
   try {
 #ifdef VKINSITU_HAVE_CUDA
@@ -285,12 +294,12 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
       cuda_->render(arrays_->count, request.style.scalar_range.value_or(std::pair{0.0, 1.0}),
                     [&](const SharedSpheres& spheres) {
                       out = composite::render_sort_last(messages, *context_, *rasterizer_, spheres,
-                                                        request, options, take_spare_rgba());
+                                                        request, options, rgba_storage());
                     });
     else
 #endif
       out = composite::render_sort_last(messages, *context_, *rasterizer_, particles_, request,
-                                        options, take_spare_rgba());
+                                        options, rgba_storage());
   } catch (const std::exception& e) {
     // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
     throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),
@@ -307,25 +316,36 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   stats.particles_in_view = out.totals.in_view();
 
   const Clock::time_point write_start = Clock::now();
-  const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   const std::string path = writes ? settings_.output.path(step) : "";
   agreed_step(t, "vki_visualize: writing the image", VKI_ERROR_IO, VKI_ERROR_IO, [&] {
-    if (!writer_ || !writes) {
-      if (writes) write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
+    if (writes && !writer_) {
+      write_png(path, out.frame.rgba, out.frame.width, out.frame.height);
       keep_spare_rgba(std::move(out.frame.rgba));
-      // The previous frame's file: complete, or its failure reported now, after this frame has
-      // been handed over (post), so one failed file costs one file.
-      if (writer_) writer_->wait();
-      return;
     }
-    writer_->post([this, path, rgba = std::move(out.frame.rgba), w = out.frame.width,
-                   h = out.frame.height]() mutable {
-      write_png(path, rgba, w, h);
-      keep_spare_rgba(std::move(rgba));
-    });
+    // The RGBA readback and the encoding both happen on the writer thread, while the
+    // simulation steps on; the next frame waits for them before it decodes.
+    if (writes && writer_)
+      writer_->post([this, path, w = out.frame.width, h = out.frame.height] {
+        std::vector<uint32_t> rgba = take_spare_rgba();
+        rasterizer_->read_rgba(rgba);
+        write_png(path, rgba, w, h);
+        keep_spare_rgba(std::move(rgba));
+      });
+    if (pending_write_error_) std::rethrow_exception(std::exchange(pending_write_error_, nullptr));
   });
-  stats.write_ms = writes ? ms_since(write_start) : 0;
+  stats.write_ms = writes ? wait_ms + ms_since(write_start) : 0;
   copy_text(stats.output, path);
+}
+
+// The previous frame's background write reads the device pixels the next frame decodes into:
+// it ends first. Its failure is kept, and reported once the next frame is handed over, so one
+// failed file costs one file.
+void Session::finish_background_write() {
+  try {
+    writer_->wait();
+  } catch (...) {
+    pending_write_error_ = std::current_exception();
+  }
 }
 
 std::vector<uint32_t> Session::take_spare_rgba() {
@@ -355,6 +375,8 @@ std::optional<ApiError> Session::finish_writes() {
     agreed_step(*transport_, "vki_finalize: writing the last image", VKI_ERROR_IO, VKI_ERROR_IO,
                 [&] {
                   if (writer_) writer_->wait();
+                  if (pending_write_error_)
+                    std::rethrow_exception(std::exchange(pending_write_error_, nullptr));
                 });
   } catch (const ApiError& e) {
     return e;

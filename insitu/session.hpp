@@ -3,6 +3,7 @@
 // and renders sort-last frames at the steps the configuration asks for.
 #pragma once
 
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -49,6 +50,7 @@ class Session {
   void render_frame(int64_t step, vki_frame_stats& stats);
   void attach_cuda(const vki_particle_arrays& arrays);
   bool ids_need_host_copy() const;
+  void finish_background_write();
   std::vector<uint32_t> take_spare_rgba();
   void keep_spare_rgba(std::vector<uint32_t> rgba);
 
@@ -72,9 +74,10 @@ class Session {
   // rgba_storage); the writer thread hands it back, so it is declared before writer_.
   std::mutex spare_rgba_mutex_;
   std::vector<uint32_t> spare_rgba_;
-  std::optional<BackgroundJob> writer_;  // write_in_background: encodes the root's PNGs
-  std::string attach_error_;             // why nothing is attached, after a failed attach
-  Particles particles_;                  // reused between frames
+  std::optional<BackgroundJob> writer_;     // write_in_background: encodes the root's PNGs
+  std::exception_ptr pending_write_error_;  // a background write's, not yet reported
+  std::string attach_error_;                // why nothing is attached, after a failed attach
+  Particles particles_;                     // reused between frames
 };
 
 }  // namespace vki::insitu

@@ -457,7 +457,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.counts.splats = counters.splats;
 }
 
-void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame) {
+void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame, Readback rgba) {
   const uint64_t pixels = uint64_t{request.width} * request.height;
   if (request.want_rgba)
     reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
@@ -479,16 +479,20 @@ void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame) {
                 VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
   });
   frame.timings.resolve_ms = timestamps.elapsed_ms(0, 1);
+  resolved_pixels_ = request.want_rgba ? pixels : 0;
   Clock::time_point start = Clock::now();
-  if (request.want_rgba) {
-    frame.rgba.resize(pixels);
-    rgba_.read(std::as_writable_bytes(std::span(frame.rgba)), readback_);
-  }
+  if (request.want_rgba && rgba == Readback::Now) read_rgba(frame.rgba);
   if (request.want_depth) {
     frame.depth.resize(pixels);
     depth_.read(std::as_writable_bytes(std::span(frame.depth)), readback_);
   }
   frame.timings.readback_ms += ms_since(start);
+}
+
+void ComputeRasterizer::read_rgba(std::vector<uint32_t>& rgba) {
+  VKI_REQUIRE(resolved_pixels_ > 0, Error, "read_rgba: no frame was resolved with RGBA");
+  rgba.resize(resolved_pixels_);
+  rgba_.read(std::as_writable_bytes(std::span(rgba)), readback_);
 }
 
 void ComputeRasterizer::read_ids(Frame& frame) {

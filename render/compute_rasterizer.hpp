@@ -22,6 +22,9 @@
 
 namespace vki {
 
+// When resolve() brings the decoded RGBA to the host: in the call, or later by read_rgba().
+enum class Readback { Now, Later };
+
 // Which pipeline draws the spheres; both give the same key image (render/graphics_sphere_pass.hpp).
 enum class Renderer { Compute, Graphics };
 Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphics`
@@ -103,7 +106,11 @@ class ComputeRasterizer {
   // buffers must stay alive and unchanged until the frame's keys are rendered.
   void use_shared(const SharedSpheres& shared, const FrameRequest& request, Frame& frame);
   void render_keys(const FrameRequest& request, Payload payload, Frame& frame);
-  void resolve(const FrameRequest& request, Frame& frame);
+  // Readback::Later leaves the decoded RGBA on the device, for read_rgba() (depth is read now).
+  void resolve(const FrameRequest& request, Frame& frame, Readback rgba = Readback::Now);
+  // The RGBA of the last resolve, into `rgba` (resized): from another thread too, as long as no
+  // other call of this rasterizer runs meanwhile (the in situ session's background writer).
+  void read_rgba(std::vector<uint32_t>& rgba);
   void read_ids(Frame& frame);
   vk::Buffer& key_buffer() { return keys_; }
 
@@ -139,8 +146,9 @@ class ComputeRasterizer {
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
   vk::Buffer keys_, rgba_, depth_;
-  vk::Buffer staging_;   // reused by uploads on devices whose memory the host cannot map
-  vk::Buffer readback_;  // and by readbacks
+  vk::Buffer staging_;            // reused by uploads on devices whose memory the host cannot map
+  vk::Buffer readback_;           // and by readbacks
+  uint64_t resolved_pixels_ = 0;  // of the last resolve with RGBA, for read_rgba()
   uint64_t particle_count_ = 0, largest_chunk_ = 0;
   std::pair<double, double> scalar_range_{0, 1};
   struct Chunk {  // what one pass of render_keys reads: our own upload, or a shared buffer

@@ -434,6 +434,25 @@ TEST_F(ComputeRasterizerTest, RepeatedRendersAreBitIdentical) {
   EXPECT_EQ(0, std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)));
 }
 
+// Readback::Later leaves the decoded colour on the device; read_rgba brings the same pixels.
+TEST_F(ComputeRasterizerTest, LaterReadbackGivesTheSamePixels) {
+  Particles p = random_particles(3000, 4);
+  FrameRequest r = full_request(p, 80, 48, View::Iso);
+  ComputeRasterizer rasterizer(context());
+  std::vector<uint32_t> none;
+  EXPECT_THROW(rasterizer.read_rgba(none), Error) << "nothing resolved yet";
+  const Frame now = rasterizer.render(p, r);
+  Frame later;
+  rasterizer.upload(p, r, later);
+  rasterizer.render_keys(r, Payload::Color, later);
+  rasterizer.resolve(r, later, Readback::Later);
+  EXPECT_TRUE(later.rgba.empty());
+  std::vector<uint32_t> rgba(7, 0u);  // any earlier contents and size
+  rasterizer.read_rgba(rgba);
+  EXPECT_EQ(rgba, now.rgba);
+  EXPECT_EQ(0, std::memcmp(later.depth.data(), now.depth.data(), now.depth.size() * 4));
+}
+
 TEST_F(ComputeRasterizerTest, EmptySceneIsBackground) {
   Particles p;
   FrameRequest r = full_request(p, 16, 9, View::Iso);
