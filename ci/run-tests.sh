@@ -27,4 +27,4 @@ cmake --build build-asan -j "$jobs"
 # flags OpenMPI's own allocations), the CLI test (it runs the tool as a subprocess), and the
 # out-of-tree install test (a sanitized library cannot link into an unsanitized example).
 ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
-  -E '^(cli|mpi_render|mpi_faults|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'
+  -E '^(cli|cli_bad_input|mpi_render|mpi_faults|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'
