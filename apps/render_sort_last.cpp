@@ -124,12 +124,10 @@ std::vector<int> parse_placement(const std::string& text, int ranks) {
 // The CUDA combine shares the rendered keys with this rank's CUDA device: Vulkan must render there.
 void require_vulkan_on_cuda_device(const vk::Context& context, const std::string& pipeline,
                                    int device) {
-  const std::string cuda = cuda::vulkan_device_request(device);
-  const std::string vulkan = "uuid:" + vk::uuid_string(context.info().uuid);
-  VKI_REQUIRE(vulkan == cuda, UsageError,
-              "--pipeline " << pipeline << ": Vulkan renders on " << context.info().name << " ("
-                            << vulkan << "), which is not CUDA device " << device << " (" << cuda
-                            << "): choose it with --device " << cuda);
+  const std::string mismatch = cuda::vulkan_device_mismatch(context.info(), device);
+  VKI_REQUIRE(mismatch.empty(), UsageError,
+              "--pipeline " << pipeline << ": " << mismatch << ": choose it with --device "
+                            << cuda::vulkan_device_request(device));
 }
 #endif
 

@@ -20,6 +20,14 @@ std::string vulkan_device_request(int cuda_device) {
   return "uuid:" + vk::uuid_string(found.devices[static_cast<size_t>(cuda_device)].uuid);
 }
 
+std::string vulkan_device_mismatch(const vk::DeviceInfo& vulkan, int cuda_device) {
+  const std::string cuda = vulkan_device_request(cuda_device);
+  const std::string mine = "uuid:" + vk::uuid_string(vulkan.uuid);
+  if (mine == cuda) return "";
+  return "Vulkan renders on " + vulkan.name + " (" + mine + "), which is not CUDA device " +
+         std::to_string(cuda_device) + " (" + cuda + ")";
+}
+
 int cuda_device_count() { return static_cast<int>(cuda_devices().devices.size()); }
 
 int bind_local_rank_device() {

@@ -6,11 +6,18 @@
 
 #include <string>
 
+#include "vk/device_info.hpp"
+
 namespace vki::cuda {
 
 // "uuid:<uuid of CUDA device `cuda_device`>", for vk::ContextOptions::device. Throws UsageError
 // when CUDA has no such device.
 std::string vulkan_device_request(int cuda_device = 0);
+
+// Empty when the Vulkan device `vulkan` is CUDA device `cuda_device`'s GPU, otherwise which two
+// they are (the CUDA combine shares the rendered keys with that device, so Vulkan must render
+// there). Throws UsageError when CUDA has no such device.
+std::string vulkan_device_mismatch(const vk::DeviceInfo& vulkan, int cuda_device);
 
 // The number of CUDA devices, 0 when the runtime finds none (no driver, no GPU).
 int cuda_device_count();

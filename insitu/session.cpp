@@ -50,12 +50,10 @@ int use_current_cuda_device(vk::ContextOptions& device) {
 }
 
 void require_vulkan_on(const vk::Context& context, int cuda_device) {
-  const std::string cuda = cuda::vulkan_device_request(cuda_device);
-  if ("uuid:" + vk::uuid_string(context.info().uuid) != cuda)
-    throw ApiError(VKI_ERROR_UNSUPPORTED, "'pipeline' ggg: Vulkan renders on " +
-                                              context.info().name + ", which is not CUDA device " +
-                                              std::to_string(cuda_device) + " (" + cuda +
-                                              "); set 'device' to \"auto\"");
+  const std::string mismatch = cuda::vulkan_device_mismatch(context.info(), cuda_device);
+  if (!mismatch.empty())
+    throw ApiError(VKI_ERROR_UNSUPPORTED,
+                   "'pipeline' ggg: " + mismatch + "; set 'device' to \"auto\"");
 }
 
 // The CUDA runtime's current device is per thread, and a frame's call may come from another.
