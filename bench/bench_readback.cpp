@@ -57,12 +57,6 @@ double copy_ms(vki::vk::Context& context, const Buffer& from, const Buffer& to, 
   return median(ms);
 }
 
-void copy_on_all_cores(std::byte* to, const std::byte* from, size_t n) {
-  vki::parallel_for(
-      n, [&](uint64_t begin, uint64_t end) { std::memcpy(to + begin, from + begin, end - begin); },
-      uint64_t{4} << 20);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,12 +89,12 @@ int main(int argc, char** argv) {
       j["host_copy_one_thread_ms"] =
           time_ms(repeat, [&] { std::memcpy(touched.data(), pinned, bytes); });
       j["host_copy_all_cores_ms"] =
-          time_ms(repeat, [&] { copy_on_all_cores(touched.data(), pinned, bytes); });
+          time_ms(repeat, [&] { vki::parallel_copy(touched.data(), pinned, bytes); });
       // "fresh": a new vector, zero-filled (where its pages fault in) and freed, as a frame
       // allocated per call is.
       j["host_copy_into_fresh_ms"] = time_ms(repeat, [&] {
         std::vector<std::byte> fresh(bytes);
-        copy_on_all_cores(fresh.data(), pinned, bytes);
+        vki::parallel_copy(fresh.data(), pinned, bytes);
       });
       Buffer staging;
       j["buffer_read_reused_ms"] = time_ms(repeat, [&] { image.read(touched, staging); });

@@ -6,7 +6,9 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -31,6 +33,14 @@ void parallel_for(uint64_t n, const Body& body, uint64_t min_per_thread = 1 << 1
   std::vector<std::jthread> pool;
   for (uint64_t t = 0; t < threads; ++t)
     pool.emplace_back([&body, n, threads, t] { body(n * t / threads, n * (t + 1) / threads); });
+}
+
+// memcpy on all cores, in ranges of at least 4 MiB: one thread's copy reaches a fraction of the
+// host's memory bandwidth, and a 64 MiB frame is milliseconds of it.
+inline void parallel_copy(std::byte* to, const std::byte* from, size_t n) {
+  parallel_for(
+      n, [&](uint64_t begin, uint64_t end) { std::memcpy(to + begin, from + begin, end - begin); },
+      uint64_t{4} << 20);
 }
 
 }  // namespace vki

@@ -16,14 +16,6 @@ constexpr VkDeviceSize kStagingChunk = 64ull << 20;
 constexpr VkMemoryPropertyFlags kVisible =
     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
 
-// Host copies of whole images and particle arrays run on all cores: one thread's memcpy reaches
-// a fraction of the host's memory bandwidth, and a 64 MiB frame is milliseconds of it.
-void copy_bytes(std::byte* to, const std::byte* from, size_t n) {
-  parallel_for(
-      n, [&](uint64_t begin, uint64_t end) { std::memcpy(to + begin, from + begin, end - begin); },
-      uint64_t{4} << 20);
-}
-
 // The first memory type allowed by `bits` that has all of `required` and none of `excluded`.
 int find_type(const VkPhysicalDeviceMemoryProperties& memory, uint32_t bits,
               VkMemoryPropertyFlags required, VkMemoryPropertyFlags excluded = 0) {
@@ -152,13 +144,13 @@ void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
       "upload of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
-    copy_bytes(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
+    parallel_copy(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
     return;
   }
   Buffer staging(*context_, std::min<VkDeviceSize>(bytes.size(), kStagingChunk),
                  MemoryIntent::Upload);
   copy_through(staging, offset, bytes.size(), [&](std::span<std::byte> chunk, VkDeviceSize at) {
-    copy_bytes(chunk.data(), bytes.data() + at, chunk.size());
+    parallel_copy(chunk.data(), bytes.data() + at, chunk.size());
   });
 }
 
@@ -199,7 +191,7 @@ void Buffer::read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offs
       "read of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
   if (bytes.empty()) return;
   if (mapped_) {
-    copy_bytes(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());
+    parallel_copy(bytes.data(), static_cast<const std::byte*>(mapped_) + offset, bytes.size());
     return;
   }
   const VkDeviceSize chunk = std::min<VkDeviceSize>(bytes.size(), kStagingChunk);
@@ -213,7 +205,7 @@ void Buffer::read(std::span<std::byte> bytes, Buffer& staging, VkDeviceSize offs
       barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     });
-    copy_bytes(bytes.data() + done, static_cast<const std::byte*>(staging.mapped()), n);
+    parallel_copy(bytes.data() + done, static_cast<const std::byte*>(staging.mapped()), n);
   }
 }
 

@@ -37,8 +37,8 @@ TEST_F(VkCore, BufferRoundTripsForEveryIntent) {
   }
 }
 
-// Copies of several MiB run on all cores (vk/buffer.cpp): an odd size at an odd offset, split
-// into ranges that start and end anywhere, must still land byte for byte.
+// Copies of several MiB run on all cores (vk/buffer.cpp, parallel_copy): an odd size at an odd
+// offset, split into ranges that start and end anywhere, must still land byte for byte.
 TEST_F(VkCore, LargeOddCopiesRoundTripOnEveryCore) {
   const size_t bytes = (size_t{9} << 20) + 3, offset = 5;
   std::vector<std::byte> data(bytes);
