@@ -8,7 +8,6 @@
 #include "util/clock.hpp"
 
 namespace vki::apps {
-namespace {}  // namespace
 
 bool cuda_machine() { return cuda::cuda_device_count() > 0; }
 

@@ -3,7 +3,7 @@
 //   bench_render [--particles random:1000000] [--size 1024x1024] [--repeat 20] [--device auto]
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
-//                [--deferred-shading auto|on|off]
+//                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
-  std::string deferred_shading = "auto";
+  std::string deferred_shading = "auto", early_depth_test = "on";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
   app.add_option("--deferred-shading", deferred_shading,
                  "auto | on | off (shade once per pixel after pass 1; auto: on)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--early-depth-test", early_depth_test,
+                 "on | off (read a pixel's key before its atomicMin)")
+      ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
@@ -91,6 +95,7 @@ int main(int argc, char** argv) {
     options.screen_bins_x = bins_x;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
+    options.early_depth_test = early_depth_test == "on";
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
@@ -125,6 +130,7 @@ int main(int argc, char** argv) {
         {"shared_tiles", tiles},
         {"deferred_shading", deferred},
         {"screen_bins_x", bins_x},
+        {"early_depth_test", options.early_depth_test},
         {"in_view", counts.in_view()},
         {"large_footprint", counts.large},
         {"splats", counts.splats},

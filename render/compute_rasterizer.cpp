@@ -65,8 +65,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     : context_(context),
       options_(options),
       deferred_(use_deferred_shading(options.deferred_shading)),
-      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), {!deferred_})),
-      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), {!deferred_})),
+      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), pass1_constants())),
+      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), pass1_constants())),
       shade_pass_(context.pipeline(shaders::shade(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
@@ -84,7 +84,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   const vk::DeviceInfo& info = context.info();
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
-    tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), {!deferred_});
+    tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {

@@ -63,6 +63,10 @@ struct RasterOptions {
   // memory, they measured 2x slower.
   SharedTiles shared_tiles = SharedTiles::Auto;
   DeferredShading deferred_shading = DeferredShading::Auto;
+  // Whether pass 1 reads a pixel's key before its atomicMin and skips the atomic when the key is
+  // already nearer. Off: no read, an atomic for every covered pixel (docs/performance.md
+  // compares them).
+  bool early_depth_test = true;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
@@ -129,6 +133,10 @@ class ComputeRasterizer {
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
+  // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
+  std::vector<uint32_t> pass1_constants() const {
+    return {!deferred_, options_.early_depth_test};
+  }
 
   vk::Context& context_;
   RasterOptions options_;

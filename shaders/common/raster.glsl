@@ -156,6 +156,9 @@ uint shaded_payload(RasterParams q, uint index, float t, vec3 d, vec3 c, float r
 // False in the pipelines of frames shaded afterwards (shade.comp), which leaves the shading out
 // of pass 1: on a CPU device (lavapipe) the code of a branch costs whether it is taken or not.
 layout(constant_id = 0) const bool kPass1Shades = true;
+// False: every covered pixel goes straight to its atomicMin, with no read of the key before it
+// (RasterOptions::early_depth_test; the image is the same either way).
+layout(constant_id = 1) const bool kEarlyDepthTest = true;
 
 // Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
 void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
@@ -168,9 +171,9 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
   // unneeded atomic, never a wrong pixel.
 #ifdef VKI_SHARED_TILE
   int local = tile_slot(i, j);
-  if (depth > (local >= 0 ? tile_keys[local] : row.k[pixel])) return;
+  if (kEarlyDepthTest && depth > (local >= 0 ? tile_keys[local] : row.k[pixel])) return;
 #else
-  if (depth > row.k[pixel]) return;
+  if (kEarlyDepthTest && depth > row.k[pixel]) return;
 #endif
   // Index keys are shaded afterwards, once per pixel (shade.comp).
   uint payload = p.first_index + index;
@@ -186,7 +189,7 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
     return;
   }
 #endif
-  if (key < row.k[pixel]) atomicMin(row.k[pixel], key);
+  if (!kEarlyDepthTest || key < row.k[pixel]) atomicMin(row.k[pixel], key);
 }
 
 void raster_pixel(int i, int j, vec3 c, float r, uint index) {

@@ -315,6 +315,30 @@ TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
   EXPECT_THROW(parse_deferred_shading("sometimes"), UsageError);
 }
 
+// Without the early depth test (every covered pixel straight to its atomicMin) the keys are the
+// same bit for bit: the test only skips atomics that could not lower a key.
+TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
+  Particles p = random_particles(20011, 17);
+  p.spheres[9] = {0.5, 0.5, 0.5, 0.15};  // a footprint for the large pass
+  FrameRequest r = full_request(p, 173, 131, View::Iso);
+  r.want_depth = r.want_ids = true;
+  r.splat_below_px = 1.5;
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off},
+      {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
+      {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions without = variants[v];
+      without.early_depth_test = false;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      expect_same_frame(ComputeRasterizer(context(), without).render(p, r),
+                        ComputeRasterizer(context(), variants[v]).render(p, r));
+    }
+  }
+}
+
 // Exact depth ties between two particles: deferred shading keeps the smaller index (the
 // reference's rule), shading in pass 1 the smaller RGBA8 (docs/architecture.md).
 TEST_F(ComputeRasterizerTest, DeferredShadingTiesGoToTheSmallerIndex) {
