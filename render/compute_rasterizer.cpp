@@ -65,8 +65,10 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     : context_(context),
       options_(options),
       deferred_(use_deferred_shading(options.deferred_shading)),
-      small_pass_(context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), pass1_constants())),
-      large_pass_(context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), pass1_constants())),
+      small_pass_(
+          context.pipeline(shaders::rasterize_small(), sizeof(uint64_t), pass1_constants())),
+      large_pass_(
+          context.pipeline(shaders::rasterize_large(), sizeof(uint64_t), pass1_constants())),
       shade_pass_(context.pipeline(shaders::shade(), sizeof(uint64_t))),
       decode_pass_(context.pipeline(shaders::decode(), sizeof(DecodePush))),
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),

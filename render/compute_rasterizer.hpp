@@ -134,9 +134,7 @@ class ComputeRasterizer {
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
-  std::vector<uint32_t> pass1_constants() const {
-    return {!deferred_, options_.early_depth_test};
-  }
+  std::vector<uint32_t> pass1_constants() const { return {!deferred_, options_.early_depth_test}; }
 
   vk::Context& context_;
   RasterOptions options_;
