@@ -3,7 +3,8 @@
 # steps (K in 1, 10, 100) at 1024x1024 and 8192x2048, synchronous and --async; prints a markdown
 # table. Usage: bench/demo_overhead.sh [VKINSITU_BINARY] [extra demo flags...]
 # Environment: STEPS (default 200), PARTICLES (default: the demo's for the device), LAUNCH (e.g.
-# "mpirun -np 4" to run distributed), SIZES, EVERY, MODES to narrow the sweep. On a CUDA machine
+# "mpirun -np 4" to run distributed), SIZES, EVERY, MODES to narrow the sweep, RUNS_JSONL (a file
+# each run's whole --json report is appended to: its stage totals). On a CUDA machine
 # pass --backend: its default is cuda for one synchronous rank but cpu with --async, so the two
 # modes would step different DEMs.
 set -euo pipefail
@@ -38,6 +39,7 @@ print("| %s | %s | %s | %d | %.2f | %.2f | %.1f | %.1f | %.1f%% | %.1f%% | %.1f%
     100 * r["vis_overhead_vs_simulation"], 100 * r["steady_overhead_vs_simulation"],
     100 * r["vis_share_of_total"], "%.0f%%" % (100 * r["hidden_share"]) if r["async"] else "-"))
 PY
+      [[ -n "${RUNS_JSONL:-}" ]] && { tr -d '\n' <"$work/run.json"; echo; } >>"$RUNS_JSONL"
       rm -rf "$work/frames"
     done
   done
