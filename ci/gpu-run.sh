@@ -112,11 +112,14 @@ fi
 if [[ $stages == *" demo "* ]]; then
   echo "== visualization overhead"
   # The CUDA DEM has no --async (it writes the zero-copy buffers in place); PNGs are written in
-  # the background (the demo's default), then once in the visualize call for comparison.
+  # the background (the demo's default), then (unless SYNC_WRITE=0) once in the visualize call
+  # for comparison.
   PARTICLES=6000000 MODES=sync STEPS=100 RUNS_JSONL="$out/demo_runs.jsonl" \
     bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda |
     tee "$out/demo_overhead.md"
-  PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh "$B/apps/vkinsitu" \
-    --backend cuda --write sync | tee "$out/demo_overhead_sync_write.md"
+  if [ "${SYNC_WRITE:-1}" != 0 ]; then
+    PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh \
+      "$B/apps/vkinsitu" --backend cuda --write sync | tee "$out/demo_overhead_sync_write.md"
+  fi
 fi
 exit $status
