@@ -75,16 +75,17 @@ fi
 if [[ $stages == *" render-short "* ]]; then
   echo "== renderer table, the target rows and the newest variants only (a short call)"
   # Deferred shading is the default (auto): the "off" rows are the comparison.
-  for args in "random:100000000 --size 4096x4096 --screen-bins off" \
-    "random:100000000 --size 4096x4096" \
-    "random:100000000 --size 4096x4096 --screen-bins off --deferred-shading off" \
-    "random:100000000 --size 4096x4096 --screen-bins-x 16" \
-    "random:100000000 --size 4096x4096 --order morton --screen-bins off" \
+  # The newest variant first, beside the defaults of the same run.
+  for args in "random:100000000 --size 4096x4096" \
     "random:100000000 --size 4096x4096 --early-depth-test off" \
-    "random:100000000 --size 4096x4096 --screen-bins off --early-depth-test off" \
+    "random:100000000 --size 4096x4096 --order morton --screen-bins off" \
     "random:100000000 --size 4096x4096 --order morton --screen-bins off --early-depth-test off" \
-    "random:100000000 --size 4096x4096 --screen-bins-x 8" "random:6000000" \
-    "random:6000000 --early-depth-test off" \
+    "random:6000000" "random:6000000 --early-depth-test off" \
+    "random:100000000 --size 4096x4096 --screen-bins off --early-depth-test off" \
+    "random:100000000 --size 4096x4096 --screen-bins off" \
+    "random:100000000 --size 4096x4096 --screen-bins-x 16" \
+    "random:100000000 --size 4096x4096 --screen-bins-x 8" \
+    "random:100000000 --size 4096x4096 --screen-bins off --deferred-shading off" \
     "random:6000000 --deferred-shading off" "random:6000000 --order morton" \
     "random:6000000 --size 4096x4096 --screen-bins off" "random:6000000 --size 4096x4096" \
     "random:6000000 --size 8192x2048" "random:6000000 --quality fast --splat-below 2"; do
