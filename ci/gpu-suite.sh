@@ -28,10 +28,10 @@ if [ "${GPU_CTEST:-1}" != 0 ]; then
 fi
 
 sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
-# Modules load at start-up, not at a kernel's first launch: the virtual-rank tests launch the
-# same kernels first from eight threads at once, and under lazy loading racecheck reported
-# "failure to track a kernel launch" for one of them (a different case each run).
-export CUDA_MODULE_LOADING=EAGER
+# Known: in the combine test's virtual-rank cases (eight threads launching kernels at once)
+# racecheck reports its own "Internal Sanitizer Error: Detected a failure to track a kernel
+# launch" once, in a different case each run, with lazy and with eager module loading alike
+# (docs/performance.md, "What ran on the GPU machines"); it counts as racecheck's one error.
 for tool in memcheck racecheck synccheck; do
   for test in test_cuda_combine test_cuda_interop; do
     echo "== compute-sanitizer --tool $tool $test"
