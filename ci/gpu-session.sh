@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A GPU session's measurements in two calls of ~9 minutes (a device call may run 10): each stage
 # of ci/gpu-run.sh under its own time limit, the most needed first, so that a call cut short
-# still brings back the stages before. The first call (the default PLAN) runs the target rows,
-# the readback split, the suite and the demo; the second,
+# still brings back the stages before. The first call (the default PLAN) runs the suite (what
+# the open issues wait on), the demo, the target rows and the readback split; the second,
 # PLAN="billion:180 pipelines:240 accuracy:60 render:60".
 # The demo overhead runs for K = 10 only (the issue's targets); set EVERY="1 10 100" for the
 # whole sweep when a call has the time.
@@ -28,7 +28,7 @@ pack() {
 }
 failed=0 vulkan=yes
 # The whole plan takes two calls: PLAN names the stages of one, as stage:seconds.
-plan=${PLAN:-render-short:100 readback:30 tests:300 demo:90 interop:25}
+plan=${PLAN:-tests:300 demo:90 render-short:100 readback:30 interop:25}
 for stage_limit in $plan; do
   if [[ $stage_limit != *:* ]]; then
     echo "PLAN: '$stage_limit' is not stage:seconds" | tee -a "$log"
