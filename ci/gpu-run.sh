@@ -74,6 +74,20 @@ if [[ $stages == *" render "* ]]; then
 fi
 if [[ $stages == *" render-short "* ]]; then
   echo "== renderer table, the target rows and the newest variants only (a short call)"
+  # ALT_BENCH: an experiment's bench_render (built from another branch), alternated with this
+  # build's on the target rows, each line tagged with the build it came from.
+  if [ -n "${ALT_BENCH:-}" ]; then
+    for round in 1 2; do
+      for args in "random:100000000 --size 4096x4096" "random:6000000"; do
+        for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
+          tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
+          # shellcheck disable=SC2086  # the arguments are split on purpose
+          "$bench" --particles $args --repeat 5 | sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" |
+            tee -a "$out/bench_alt.jsonl"
+        done
+      done
+    done
+  fi
   # Deferred shading is the default (auto): the "off" rows are the comparison.
   # The newest variant first, beside the defaults of the same run.
   for args in "random:100000000 --size 4096x4096" \

@@ -28,24 +28,34 @@ if [ "${GPU_CTEST:-1}" != 0 ]; then
 fi
 
 sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
-# Known: in the combine test's virtual-rank cases (eight threads launching kernels at once)
-# racecheck reports its own "Internal Sanitizer Error: Detected a failure to track a kernel
-# launch" once, in a different case each run, with lazy and with eager module loading alike
-# (docs/performance.md, "What ran on the GPU machines"); it counts as racecheck's one error.
-for tool in memcheck racecheck synccheck; do
+# racecheck loses track of kernels launched by several host threads at once: in the combine
+# test's virtual-rank cases (eight threads) it reported its own "Internal Sanitizer Error:
+# Detected a failure to track a kernel launch" once a run, in a different case each time, with
+# lazy and eager module loading alike (docs/performance.md, "What ran on the GPU machines").
+# So racecheck runs those cases apart, with CUDA_LAUNCH_BLOCKING=1: the same threads and
+# kernels, each launch returning only when its kernel is done. A race racecheck looks for is
+# inside one kernel's shared memory, which host-side ordering does not change.
+for tool in memcheck racecheck synccheck racecheck-virtual-ranks; do
   for test in test_cuda_combine test_cuda_interop; do
-    echo "== compute-sanitizer --tool $tool $test"
     # The 1000-frame loop is the same code 1000 times: under the sanitizer one frame is enough.
     filter=$([ "$test" = test_cuda_interop ] && echo "--gtest_filter=-*Thousand*" || echo "")
+    launch_blocking=0
+    if [ "$tool" = racecheck ] && [ "$test" = test_cuda_combine ]; then
+      filter="--gtest_filter=-*VirtualRanks*"
+    elif [ "$tool" = racecheck-virtual-ranks ]; then
+      [ "$test" = test_cuda_combine ] || continue
+      filter="--gtest_filter=*VirtualRanks*" launch_blocking=1
+    fi
+    echo "== compute-sanitizer --tool ${tool%-virtual-ranks} $test $filter"
     log="$out/sanitizer_${tool}_${test}.txt"
-    if ! "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" $filter \
-      > "$log" 2>&1; then
+    if ! CUDA_LAUNCH_BLOCKING=$launch_blocking "$sanitizer" --tool "${tool%-virtual-ranks}" \
+      --error-exitcode 1 "$build/tests/gpu/$test" $filter > "$log" 2>&1; then
       status=1
       # Name the test case: run each one alone under the same tool.
       for case in $("$build/tests/gpu/$test" --gtest_list_tests $filter |
         awk '/^[^ ]/ {suite=$1} /^  / {print suite $1}'); do
-        "$sanitizer" --tool "$tool" --error-exitcode 1 "$build/tests/gpu/$test" \
-          --gtest_filter="$case" > "$log.case" 2>&1 || {
+        CUDA_LAUNCH_BLOCKING=$launch_blocking "$sanitizer" --tool "${tool%-virtual-ranks}" \
+          --error-exitcode 1 "$build/tests/gpu/$test" --gtest_filter="$case" > "$log.case" 2>&1 || {
           echo "   $tool fails alone: $case"
           grep -m 3 -iE "invalid|error|race|hazard" "$log.case"
         }
