@@ -4,6 +4,7 @@
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
+//                [--occlusion-culling auto|on|off]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
-  std::string deferred_shading = "auto", early_depth_test = "on";
+  std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -64,6 +65,10 @@ int main(int argc, char** argv) {
   app.add_option("--early-depth-test", early_depth_test,
                  "on | off (read a pixel's key before its atomicMin)")
       ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--occlusion-culling", occlusion,
+                 "auto | on | off (draw a sample, then skip spheres behind its keys)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
@@ -96,11 +101,12 @@ int main(int argc, char** argv) {
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
+    options.occlusion_culling = vki::parse_occlusion_culling(occlusion);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
     vki::FrameCounts counts;
-    bool binned = false, tiles = false, deferred = false;
+    bool binned = false, tiles = false, deferred = false, occluding = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
@@ -114,6 +120,7 @@ int main(int argc, char** argv) {
       binned = f.screen_binned;
       tiles = f.shared_tiles;
       deferred = f.deferred_shading;
+      occluding = f.occlusion_culled;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -131,7 +138,9 @@ int main(int argc, char** argv) {
         {"deferred_shading", deferred},
         {"screen_bins_x", bins_x},
         {"early_depth_test", options.early_depth_test},
+        {"occlusion_culled", occluding},
         {"in_view", counts.in_view()},
+        {"occluded", counts.occluded},
         {"large_footprint", counts.large},
         {"splats", counts.splats},
         {"median_ms",

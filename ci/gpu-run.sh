@@ -91,6 +91,9 @@ if [[ $stages == *" render-short "* ]]; then
   # Deferred shading is the default (auto): the "off" rows are the comparison.
   # The newest variant first, beside the defaults of the same run.
   for args in "random:100000000 --size 4096x4096" \
+    "random:100000000 --size 4096x4096 --occlusion-culling on" \
+    "random:100000000 --size 4096x4096 --order morton --screen-bins off --occlusion-culling on" \
+    "random:6000000 --occlusion-culling on" \
     "random:100000000 --size 4096x4096 --early-depth-test off" \
     "random:100000000 --size 4096x4096 --order morton --screen-bins off" \
     "random:100000000 --size 4096x4096 --order morton --screen-bins off --early-depth-test off" \

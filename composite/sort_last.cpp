@@ -39,8 +39,8 @@ std::string encode_report(const RankReport& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.counts.input << ' ' << r.counts.skipped << ' ' << r.counts.culled << ' ' << r.counts.large
-    << ' ' << r.counts.splats << ' ' << r.render_ms << ' ' << r.composite_ms << ' ' << r.bytes_sent
-    << ' ' << r.bytes_received;
+    << ' ' << r.counts.splats << ' ' << r.counts.occluded << ' ' << r.render_ms << ' '
+    << r.composite_ms << ' ' << r.bytes_sent << ' ' << r.bytes_received;
   return s.str();
 }
 
@@ -48,7 +48,7 @@ RankReport decode_report(const std::string& text) {
   RankReport r;
   std::istringstream s(text);
   s >> r.counts.input >> r.counts.skipped >> r.counts.culled >> r.counts.large >> r.counts.splats >>
-      r.render_ms >> r.composite_ms >> r.bytes_sent >> r.bytes_received;
+      r.counts.occluded >> r.render_ms >> r.composite_ms >> r.bytes_sent >> r.bytes_received;
   VKI_REQUIRE(!s.fail(), Error, "malformed rank report '" << text << "'");
   return r;
 }
@@ -143,6 +143,7 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
     out.totals.culled += c.culled;
     out.totals.large += c.large;
     out.totals.splats += c.splats;
+    out.totals.occluded += c.occluded;
   }
   return out;
 }

@@ -21,11 +21,13 @@ struct DecodePush {
   uint32_t pixels, background_rgba;
 };
 
-static_assert(sizeof(glsl::RasterCounters) == 16, "counter_slot() in raster.glsl strides 16 bytes");
+static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
+              "counter_slot() in raster.glsl strides kRasterCountersBytes");
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
+                   kHizGroup = 256;
 
 // Grows `buffer` to hold at least `bytes`; contents are not kept.
 void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
@@ -74,6 +76,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
       bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
       bin_scatter_pass_(context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t))),
+      hiz_pass_(context.pipeline(shaders::hiz(), sizeof(uint64_t))),
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
@@ -118,6 +121,15 @@ SharedTiles parse_shared_tiles(const std::string& text) {
 bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
   return tile_pass_ && options_.shared_tiles == SharedTiles::On &&
          shared_tiles_fit(request.width, request.height);
+}
+
+OcclusionCulling parse_occlusion_culling(const std::string& text) {
+  return parse_auto_on_off<OcclusionCulling>(text, "--occlusion-culling");
+}
+
+bool ComputeRasterizer::occlusion_culled(bool tiles) const {
+  return !graphics_pass_ && !tiles && particle_count_ > 0 &&
+         options_.occlusion_culling == OcclusionCulling::On;
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {
@@ -312,7 +324,7 @@ void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, 
 // empty large-pass lists and bins; the keys and counters accumulate over the chunks. Timestamp
 // 0 starts the frame, 1 + 2c and 2 + 2c bracket chunk c's binning, the last one ends the frame.
 void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned,
-                                      bool tiles, vk::Timestamps& timestamps) {
+                                      bool tiles, bool occlusion, vk::Timestamps& timestamps) {
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
@@ -337,18 +349,39 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
       record_screen_bins(cb, params, count);
       timestamps.write(cb, 2 + 2 * static_cast<uint32_t>(c));
     }
-    const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
     if (tiles) {
-      vk::Grid grid = vk::grid_for(segment_capacity(count), max_groups);
+      vk::Grid grid =
+          vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       tile_pass_->dispatch(cb, &params, grid.x, grid.y);
     } else {
-      vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
-      small_pass_.dispatch(cb, &params, grid.x, grid.y);
+      record_small_pass(cb, request, params, count, occlusion);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
   }
   keys_written_barrier(cb, raster_stages);
+}
+
+// Pass 1 one thread per particle; with occlusion culling, first the sample of the particles
+// (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest.
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
+                                          uint64_t params, uint64_t count, bool occlusion) {
+  const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
+  if (occlusion) {
+    const uint64_t sample_params = params + chunks_.size() * sizeof(glsl::RasterParams);
+    const uint64_t stride = glsl::kOcclusionSampleStride, side = glsl::kHizTileSide;
+    const uint64_t samples = (count + stride - 1) / stride;
+    vk::Grid grid = vk::grid_for((samples + kSmallGroup - 1) / kSmallGroup, max_groups);
+    small_pass_.dispatch(cb, &sample_params, grid.x, grid.y);
+    vk::compute_to_compute_barrier(cb);
+    const uint64_t tiles =
+        ((request.width + side - 1) / side) * ((request.height + side - 1) / side);
+    grid = vk::grid_for((tiles + kHizGroup - 1) / kHizGroup, max_groups);
+    hiz_pass_.dispatch(cb, &params, grid.x, grid.y);
+    vk::compute_to_compute_barrier(cb);
+  }
+  const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
+  small_pass_.dispatch(cb, &params, grid.x, grid.y);
 }
 
 void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
@@ -403,11 +436,24 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
     }
   }
+  const bool occlusion = occlusion_culled(tiles);
+  if (occlusion) {
+    const uint32_t side = glsl::kHizTileSide;
+    p.hiz_tiles_x = (request.width + side - 1) / side;
+    reserve(context_, hiz_,
+            uint64_t{p.hiz_tiles_x} * ((request.height + side - 1) / side) * sizeof(uint32_t),
+            vk::MemoryIntent::DeviceLocal);
+    p.hiz = hiz_.address();
+  }
   frame.screen_binned = binned;
   frame.shared_tiles = tiles;
+  frame.occlusion_culled = occlusion;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
-  reserve(context_, params_, chunks_.size() * sizeof p, vk::MemoryIntent::Upload);
-  for (size_t c = 0; c < chunks_.size(); ++c) {
+  // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling
+  // each chunk's sample pass's.
+  const size_t chunks = chunks_.size();
+  reserve(context_, params_, (occlusion ? 2 : 1) * chunks * sizeof p, vk::MemoryIntent::Upload);
+  for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
     p.spheres = chunk.spheres;
     p.scalars = request.style.color_by == ColorBy::Scalar ? chunk.scalars : 0;
@@ -415,7 +461,11 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.count = static_cast<uint32_t>(chunk.count);
     p.bin_group_particles = bin_group_particles(chunk.count);
     p.first_index = static_cast<uint32_t>(chunk.first);
-    std::memcpy(static_cast<std::byte*>(params_.mapped()) + c * sizeof p, &p, sizeof p);
+    std::byte* slots = static_cast<std::byte*>(params_.mapped());
+    p.occlusion_pass = occlusion ? glsl::kOcclusionRest : glsl::kOcclusionAll;
+    std::memcpy(slots + c * sizeof p, &p, sizeof p);
+    p.occlusion_pass = glsl::kOcclusionSample;
+    if (occlusion) std::memcpy(slots + (chunks + c) * sizeof p, &p, sizeof p);
   }
 
   // Timestamps: 0 and `rastered` bracket the raster passes (record_raster), `last` ends the
@@ -425,7 +475,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
-    record_raster(cb, request, binned, tiles, timestamps);
+    record_raster(cb, request, binned, tiles, occlusion, timestamps);
     timestamps.write(cb, rastered);
     if (deferred) {
       const uint64_t params = params_.address();
@@ -452,11 +502,13 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     counters.culled += c.culled;
     counters.large += c.large;
     counters.splats += c.splats;
+    counters.occluded += c.occluded;
   }
   frame.counts.skipped = counters.skipped;
   frame.counts.culled = counters.culled;
   frame.counts.large = counters.large;
   frame.counts.splats = counters.splats;
+  frame.counts.occluded = counters.occluded;
 }
 
 void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame, Readback rgba) {

@@ -46,6 +46,13 @@ SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles aut
 enum class DeferredShading { Auto, On, Off };
 DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
 
+// Whether pass 1 draws a sample of the particles first and then skips, of the rest, every
+// sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
+// Never with shared tiles or the graphics renderer. Auto is off until a GPU measures it faster:
+// on lavapipe it changed nothing measurable (docs/performance.md).
+enum class OcclusionCulling { Auto, On, Off };
+OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
+
 // Particles per workgroup of the screen-binning passes (a multiple of 256).
 uint32_t bin_group_particles(uint64_t particles);
 
@@ -67,6 +74,7 @@ struct RasterOptions {
   // already nearer. Off: no read, an atomic for every covered pixel (docs/performance.md
   // compares them).
   bool early_depth_test = true;
+  OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
@@ -129,8 +137,11 @@ class ComputeRasterizer {
                Frame& frame);
   bool screen_binned(const FrameRequest& request) const;
   bool shared_tiles(const FrameRequest& request) const;
+  bool occlusion_culled(bool tiles) const;
+  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
+                         uint64_t count, bool occlusion);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
-                     vk::Timestamps& timestamps);
+                     bool occlusion, vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
@@ -140,7 +151,7 @@ class ComputeRasterizer {
   RasterOptions options_;
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
-  const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
+  const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_, &hiz_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;     // where the device has what it needs
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
   struct ChunkBuffers {                                // one upload chunk's particle data
@@ -151,6 +162,7 @@ class ComputeRasterizer {
   // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies, and the
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
+  vk::Buffer hiz_;  // occlusion culling: the farthest depth of each tile of the keys
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;            // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;           // and by readbacks

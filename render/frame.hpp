@@ -24,10 +24,11 @@ struct FrameRequest {
 
 struct FrameCounts {
   uint64_t input = 0;
-  uint64_t skipped = 0;  // non-finite position, or radius not positive and finite
-  uint64_t culled = 0;   // behind the eye, containing the eye, or covering no pixel center
-  uint64_t large = 0;    // drawn by the large-footprint pass
-  uint64_t splats = 0;   // drawn as one-pixel splats (fast quality)
+  uint64_t skipped = 0;   // non-finite position, or radius not positive and finite
+  uint64_t culled = 0;    // behind the eye, containing the eye, or covering no pixel center
+  uint64_t large = 0;     // drawn by the large-footprint pass
+  uint64_t splats = 0;    // drawn as one-pixel splats (fast quality)
+  uint64_t occluded = 0;  // in view, skipped behind the occlusion sample's keys (not drawn)
   uint64_t in_view() const { return input - skipped - culled; }
 };
 
@@ -52,6 +53,7 @@ struct Frame {
   bool screen_binned = false;     // pass 1 read the particles in screen-binned order
   bool shared_tiles = false;      // and drew them into shared key tiles (rasterize_tiles.comp)
   bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
+  bool occlusion_culled = false;  // pass 1 drew a sample first, then the rest culled behind it
 };
 
 }  // namespace vki

@@ -1,6 +1,7 @@
 // Pass 1's work for one particle, shared by the one-thread-per-particle pass (rasterize_small.comp)
 // and the shared-tile pass (rasterize_tiles.comp): skips invalid particles, draws sub-pixel ones
-// as one-pixel splats in fast quality, culls those that cover no pixel center, draws footprints of
+// as one-pixel splats in fast quality, culls those that cover no pixel center (and, after the
+// occlusion sample, those behind its keys: raster_params.glsl), draws footprints of
 // up to large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as
 // work items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over
 // hundreds of workgroups. If the item list is full the particle goes to the whole-particle list
@@ -32,21 +33,25 @@ void draw_particle(uint slot, bool in_range) {
   }
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
+  bool hidden = p.occlusion_pass == kOcclusionRest && drawn && !splat_done && !large &&
+                occluded(c, sphere.w, box);
 
   // Count per subgroup, one atomic each, while control flow is still uniform.
   uint skipped = subgroupBallotBitCount(subgroupBallot(in_range && !valid));
   uint culled = subgroupBallotBitCount(subgroupBallot(valid && !drawn));
   uint larges = subgroupBallotBitCount(subgroupBallot(large));
   uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
+  uint hiddens = subgroupBallotBitCount(subgroupBallot(hidden));
   if (subgroupElect()) {
     RasterCounters counters = counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID);
     if (skipped > 0u) atomicAdd(counters.skipped, skipped);
     if (culled > 0u) atomicAdd(counters.culled, culled);
     if (larges > 0u) atomicAdd(counters.large, larges);
     if (splats > 0u) atomicAdd(counters.splats, splats);
+    if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
   }
 
-  if (!drawn || splat_done) return;
+  if (!drawn || splat_done || hidden) return;
   if (large) {
     uvec2 tiles = footprint_tiles(box);
     uint items = (tiles.x * tiles.y + kTilesPerItem - 1u) / kTilesPerItem;

@@ -20,6 +20,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BinOf { uint v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Hiz { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
   uint count[kScreenBins];   // particles per bin
   uint cursor[kScreenBins];  // next free slot of each bin in Order (from bin_scan.comp)
@@ -50,7 +51,7 @@ pc;
 
 // The counter slot `n` (any number: it is reduced modulo kCounterSlots).
 RasterCounters counter_slot(uint n) {
-  return RasterCounters(pc.params.counters + uint64_t(n % kCounterSlots) * 16ul);
+  return RasterCounters(pc.params.counters + uint64_t(n % kCounterSlots) * uint64_t(kRasterCountersBytes));
 }
 
 bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }
@@ -101,6 +102,26 @@ bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
   y1 = clamp(floor(y1), -1.0, size.y - 1.0);
   box = ivec4(int(x0), int(y0), int(x1), int(y1));
   return box.x <= box.z && box.y <= box.w;
+}
+
+// Occlusion culling (kOcclusionRest): whether the sphere (centre c in camera space, radius r,
+// pixel box `box`) lies entirely beyond the farthest key depth of every hiz tile its box touches,
+// so that it cannot lower any key. Its nearest point is |c| - r away; every entry distance
+// ray_sphere_entry computes is at least that, less rounding of a few ulps, and the margin below
+// is far wider. Spheres the eye is within 1% of their distance from (where |c| - r would lose
+// its precision) and boxes over many tiles are drawn as they are.
+bool occluded(vec3 c, float r, ivec4 box) {
+  RasterParams p = pc.params;
+  float len = length(c), gap = len - r;
+  if (!(gap >= 0.01 * len) || !finite(gap)) return false;
+  uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
+  if ((last.x - first.x + 1u) * (last.y - first.y + 1u) > 16u) return false;
+  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
+  Hiz hiz = Hiz(p.hiz);
+  for (uint ty = first.y; ty <= last.y; ++ty)
+    for (uint tx = first.x; tx <= last.x; ++tx)
+      if (hiz.v[ty * p.hiz_tiles_x + tx] >= nearest) return false;
+  return true;
 }
 
 // The unit ray through the center of pixel (i, j), in camera space.

@@ -50,9 +50,26 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint bins_y;               // screen bins down the image; bins_x * bins_y <= kScreenBins
   uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
   uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
+  uint occlusion_pass;       // kOcclusion*: which of the chunk's slots pass 1 draws, and how
+  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its farthest key depth, or 0
+  uint hiz_tiles_x;          // hiz tiles across the image
   uint pad0;
 };
-const uint kRasterParamsBytes = 232u;
+const uint kRasterParamsBytes = 248u;
+
+// Occlusion culling (rasterize_small.comp, hiz.comp): pass 1 first draws a sample of the
+// particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest depth of
+// each kHizTileSide x kHizTileSide tile of the keys, and pass 1 draws the rest, dropping every
+// sphere whose nearest point lies beyond the farthest depth of all the tiles its box touches:
+// keys only decrease, so such a sphere cannot win a pixel (the image is the same bit for bit).
+// A dropped sphere's thread idles beside its subgroup's drawing ones, but it reads and writes
+// no keys. (Listing the survivors for a compact last pass instead measured 1.5x slower on
+// lavapipe: docs/performance.md.)
+const uint kOcclusionAll = 0u;     // every slot, no culling
+const uint kOcclusionSample = 1u;  // the sample: thread t draws slot t * kOcclusionSampleStride
+const uint kOcclusionRest = 2u;    // every other slot, dropped where hidden behind hiz
+const uint kOcclusionSampleStride = 8u;
+const uint kHizTileSide = 4u;
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
 // the host sums, so that millions of threads do not serialize on one address.
@@ -65,7 +82,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounte
   uint culled;   // behind the eye, containing the eye, or outside the image
   uint large;    // footprints sent to the large pass
   uint splats;   // drawn as one-pixel splats (fast quality)
+  uint occluded;  // in view, behind the keys the occlusion sample drew (kOcclusionRest)
+  uint pad[3];
 };
+const uint kRasterCountersBytes = 32u;
 
 // The large pass works in tiles of kTileSide x kTileSide pixels (one pixel per thread of its
 // 256-thread workgroup), kTilesPerItem tiles of one footprint per work item.

@@ -339,6 +339,52 @@ TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
   }
 }
 
+// Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
+// for bit; in a scene this dense it drops many. It never applies to shared tiles.
+TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
+  Particles p = random_particles(20011, 17);
+  for (auto& s : p.spheres) s.radius *= 2.5;  // overlapping: most spheres hidden
+  p.spheres[9] = {0.5, 0.5, 0.5, 0.15};       // a footprint for the large pass
+  p.spheres[11].x = std::nan("");             // skipped, and counted so either way
+  FrameRequest r = full_request(p, 173, 131, View::Iso);
+  r.want_depth = r.want_ids = true;
+  r.splat_below_px = 1.5;
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off},
+      {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
+      {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::Off, .early_depth_test = false}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions on = variants[v], off = variants[v];
+      on.occlusion_culling = OcclusionCulling::On;
+      off.occlusion_culling = OcclusionCulling::Off;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      const Frame culled = ComputeRasterizer(context(), on).render(p, r);
+      const Frame all = ComputeRasterizer(context(), off).render(p, r);
+      EXPECT_TRUE(culled.occlusion_culled);
+      EXPECT_FALSE(all.occlusion_culled);
+      expect_same_frame(culled, all);
+      EXPECT_EQ(culled.counts.splats, all.counts.splats);
+      EXPECT_EQ(all.counts.occluded, 0u);
+      if (quality == Quality::Exact) {
+        EXPECT_GT(culled.counts.occluded, p.size() / 4);
+      }
+      EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
+    }
+  }
+  const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
+                                                    .shared_tiles = SharedTiles::On,
+                                                    .occlusion_culling = OcclusionCulling::On})
+                          .render(p, r);
+  EXPECT_FALSE(tiles.occlusion_culled);
+  EXPECT_EQ(tiles.counts.occluded, 0u);
+  // Auto: off until a GPU measures it faster (docs/performance.md).
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, r).occlusion_culled);
+  EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
+}
+
 // Exact depth ties between two particles: deferred shading keeps the smaller index (the
 // reference's rule), shading in pass 1 the smaller RGBA8 (docs/architecture.md).
 TEST_F(ComputeRasterizerTest, DeferredShadingTiesGoToTheSmallerIndex) {
