@@ -10,8 +10,8 @@ layout(local_size_x = 256) in;
 
 void main() {
   RasterParams p = pc.params;
-  uint tile = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u +
-              gl_LocalInvocationID.x;
+  uint tile =
+      (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 256u + gl_LocalInvocationID.x;
   uint tiles_y = (p.height + kHizTileSide - 1u) / kHizTileSide;
   if (tile >= p.hiz_tiles_x * tiles_y) return;
   uint x0 = (tile % p.hiz_tiles_x) * kHizTileSide, y0 = (tile / p.hiz_tiles_x) * kHizTileSide;

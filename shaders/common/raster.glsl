@@ -51,7 +51,8 @@ pc;
 
 // The counter slot `n` (any number: it is reduced modulo kCounterSlots).
 RasterCounters counter_slot(uint n) {
-  return RasterCounters(pc.params.counters + uint64_t(n % kCounterSlots) * uint64_t(kRasterCountersBytes));
+  return RasterCounters(pc.params.counters +
+                        uint64_t(n % kCounterSlots) * uint64_t(kRasterCountersBytes));
 }
 
 bool finite(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }

@@ -78,10 +78,10 @@ struct RasterCounters {
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounters {
 #endif
-  uint skipped;  // non-finite position or radius not positive and finite
-  uint culled;   // behind the eye, containing the eye, or outside the image
-  uint large;    // footprints sent to the large pass
-  uint splats;   // drawn as one-pixel splats (fast quality)
+  uint skipped;   // non-finite position or radius not positive and finite
+  uint culled;    // behind the eye, containing the eye, or outside the image
+  uint large;     // footprints sent to the large pass
+  uint splats;    // drawn as one-pixel splats (fast quality)
   uint occluded;  // in view, behind the keys the occlusion sample drew (kOcclusionRest)
   uint pad[3];
 };
