@@ -5,6 +5,9 @@
 #   STAGES="tests readback render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
+# quick (not in the default): what the open issues wait on, for a call of a few minutes: the
+# tests that have not yet run on a GPU (QUICK_TESTS), racecheck on the combine test, the demo
+# at K = 10 and the 100M rows of the newest variants.
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -26,15 +29,31 @@ fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"
 
+# The example tests run the cmake the build was configured with (/usr/bin/cmake on Debian);
+# the GPU machine has its own elsewhere on PATH.
+cmake_here=$(grep -m1 '^CMAKE_COMMAND:INTERNAL=' "$B/CMakeCache.txt" | cut -d= -f2)
+if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
+  mkdir -p "$(dirname "$cmake_here")" && ln -sf "$(command -v cmake)" "$cmake_here" ||
+    echo "cannot link $cmake_here to this cmake"
+fi
+if [[ $stages == *" quick "* ]]; then
+  echo "== quick: the tests not yet run on a GPU"
+  quick_tests=${QUICK_TESTS:-demo_|insitu_|Session|BackgroundWrite|CApi|InsituCuda|gpu_mpi|LaterReadback|Occlusion|EarlyDepth}
+  ctest --test-dir "$B" -j 8 --output-on-failure --timeout 120 -E '^insitu_install_out_of_tree$' \
+    -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
+  tail -15 "$out/ctest_quick.txt"
+  TOOLS="racecheck racecheck-virtual-ranks" SANITIZED=test_cuda_combine GPU_CTEST=0 \
+    COMBINE_BENCH=0 OUT="$out" BUILD="$B" bash ci/gpu-suite.sh || status=1
+  PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 RUNS_JSONL="$out/demo_runs.jsonl" \
+    bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda | tee "$out/demo_overhead.md"
+  for args in "" "--occlusion-culling on" "--early-depth-test off"; do
+    # shellcheck disable=SC2086  # the arguments are split on purpose
+    "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 4 |
+      tee -a "$out/bench.jsonl"
+  done
+fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
-  # The example tests run the cmake the build was configured with (/usr/bin/cmake on Debian);
-  # the GPU machine has its own elsewhere on PATH.
-  cmake_here=$(grep -m1 '^CMAKE_COMMAND:INTERNAL=' "$B/CMakeCache.txt" | cut -d= -f2)
-  if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null; then
-    mkdir -p "$(dirname "$cmake_here")" && ln -sf "$(command -v cmake)" "$cmake_here" ||
-      echo "cannot link $cmake_here to this cmake"
-  fi
   # TESTS_REGEX: only the tests it matches (a re-run after a fix); SUITE=0: not gpu-suite.sh.
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     ${TESTS_REGEX:+-R "$TESTS_REGEX"} > "$out/ctest.txt" 2>&1 || status=1

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# A GPU session's measurements in two calls of ~9 minutes (a device call may run 10): each stage
+# A GPU session's measurements in calls of ~9 minutes (a device call may run 10): each stage
 # of ci/gpu-run.sh under its own time limit, the most needed first, so that a call cut short
-# still brings back the stages before. The first call (the default PLAN) runs the suite (what
-# the open issues wait on), the demo, the target rows and the readback split; the second,
-# PLAN="billion:180 pipelines:240 accuracy:60 render:60".
+# still brings back the stages before. The first call (the default PLAN) runs the quick stage
+# (what the open issues wait on, in ~4 minutes: machines are scarce and a session often gets one
+# short call) and then the whole suite; the second, PLAN="render-short:150 demo:90 readback:30
+# interop:25 billion:180"; the third, PLAN="pipelines:240 accuracy:60 render:200".
 # The demo overhead runs for K = 10 only (the issue's targets); set EVERY="1 10 100" for the
 # whole sweep when a call has the time.
 #   OUT=... BUILD=build-gpu bash ci/gpu-session.sh   # $OUT/log.txt, the rest in $OUT/results.tar.gz
@@ -28,7 +29,7 @@ pack() {
 }
 failed=0 vulkan=yes
 # The whole plan takes two calls: PLAN names the stages of one, as stage:seconds.
-plan=${PLAN:-tests:300 demo:90 render-short:100 readback:30 interop:25}
+plan=${PLAN:-quick:240 tests:320}
 for stage_limit in $plan; do
   if [[ $stage_limit != *:* ]]; then
     echo "PLAN: '$stage_limit' is not stage:seconds" | tee -a "$log"

@@ -35,8 +35,10 @@ sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-san
 # So racecheck runs those cases apart, with CUDA_LAUNCH_BLOCKING=1: the same threads and
 # kernels, each launch returning only when its kernel is done. A race racecheck looks for is
 # inside one kernel's shared memory, which host-side ordering does not change.
-for tool in memcheck racecheck synccheck racecheck-virtual-ranks; do
-  for test in test_cuda_combine test_cuda_interop; do
+# TOOLS and SANITIZED narrow the sweep (gpu-run.sh's quick stage); COMBINE_BENCH=0 skips the
+# benchmark after it.
+for tool in ${TOOLS:-memcheck racecheck synccheck racecheck-virtual-ranks}; do
+  for test in ${SANITIZED:-test_cuda_combine test_cuda_interop}; do
     # The 1000-frame loop is the same code 1000 times: under the sanitizer one frame is enough.
     filter=$([ "$test" = test_cuda_interop ] && echo "--gtest_filter=-*Thousand*" || echo "")
     launch_blocking=0
@@ -66,6 +68,8 @@ for tool in memcheck racecheck synccheck racecheck-virtual-ranks; do
   done
 done
 
-echo "== bench_cuda_combine"
-"$build/tests/gpu/bench_cuda_combine" 268435456 | tee -a "$out/cuda_combine.jsonl" || status=1
+if [ "${COMBINE_BENCH:-1}" != 0 ]; then
+  echo "== bench_cuda_combine"
+  "$build/tests/gpu/bench_cuda_combine" 268435456 | tee -a "$out/cuda_combine.jsonl" || status=1
+fi
 exit $status
