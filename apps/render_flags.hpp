@@ -20,7 +20,7 @@ struct RenderFlags {
   std::string color_by = "auto", scalar_column, scalar_range, background = "26,26,26";
   std::string color = "230,150,60", depth_out, id_out, device = "auto", quality = "exact";
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
-  std::string deferred_shading = "auto";
+  std::string deferred_shading = "auto", occlusion_culling = "auto";
   double splat_below = FrameRequest{}.splat_below_px;
   // Sort-last, under an MPI launcher:
   std::string strategy = "auto", radix, codec = "exact", partition = "slab-x", gather = "root";

@@ -55,7 +55,8 @@ RasterOptions raster_options(const RenderFlags& f) {
   return {.renderer = parse_renderer(f.renderer),
           .screen_bins = parse_screen_bins(f.screen_bins),
           .shared_tiles = parse_shared_tiles(f.shared_tiles),
-          .deferred_shading = parse_deferred_shading(f.deferred_shading)};
+          .deferred_shading = parse_deferred_shading(f.deferred_shading),
+          .occlusion_culling = parse_occlusion_culling(f.occlusion_culling)};
 }
 
 FrameRequest make_request(const RenderFlags& f, const Particles& particles, const Bounds& bounds) {

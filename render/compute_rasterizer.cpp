@@ -90,6 +90,11 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
+  const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  if (options.occlusion_culling == OcclusionCulling::On ||
+      (options.occlusion_culling == OcclusionCulling::Auto && cpu_device))
+    occluded_pass_ =
+        &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), pass1_constants());
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -127,9 +132,11 @@ OcclusionCulling parse_occlusion_culling(const std::string& text) {
   return parse_auto_on_off<OcclusionCulling>(text, "--occlusion-culling");
 }
 
-bool ComputeRasterizer::occlusion_culled(bool tiles) const {
-  return !graphics_pass_ && !tiles && particle_count_ > 0 &&
-         options_.occlusion_culling == OcclusionCulling::On;
+bool ComputeRasterizer::occlusion_culled(const FrameRequest& request, bool tiles) const {
+  if (!occluded_pass_ || graphics_pass_ || tiles || particle_count_ == 0) return false;
+  return options_.occlusion_culling == OcclusionCulling::On ||
+         double(particle_count_) >=
+             kAutoOcclusionParticlesPerPixel * request.width * request.height;
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {
@@ -363,7 +370,8 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 }
 
 // Pass 1 one thread per particle; with occlusion culling, first the sample of the particles
-// (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest.
+// (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest
+// (rasterize_occluded.comp).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
                                           uint64_t params, uint64_t count, bool occlusion) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
@@ -381,7 +389,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     vk::compute_to_compute_barrier(cb);
   }
   const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
-  small_pass_.dispatch(cb, &params, grid.x, grid.y);
+  (occlusion ? *occluded_pass_ : small_pass_).dispatch(cb, &params, grid.x, grid.y);
 }
 
 void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
@@ -436,7 +444,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
     }
   }
-  const bool occlusion = occlusion_culled(tiles);
+  const bool occlusion = occlusion_culled(request, tiles);
   if (occlusion) {
     const uint32_t side = glsl::kHizTileSide;
     p.hiz_tiles_x = (request.width + side - 1) / side;

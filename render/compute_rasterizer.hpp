@@ -48,10 +48,12 @@ DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred
 
 // Whether pass 1 draws a sample of the particles first and then skips, of the rest, every
 // sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
-// Never with shared tiles or the graphics renderer. Auto is off until a GPU measures it faster:
-// on lavapipe it changed nothing measurable (docs/performance.md).
+// Never with shared tiles or the graphics renderer. Auto: on a CPU device (lavapipe) in frames
+// of at least kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x
+// faster; off on GPUs until one measures it (docs/performance.md).
 enum class OcclusionCulling { Auto, On, Off };
 OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
+constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
 
 // Particles per workgroup of the screen-binning passes (a multiple of 256).
 uint32_t bin_group_particles(uint64_t particles);
@@ -137,7 +139,7 @@ class ComputeRasterizer {
                Frame& frame);
   bool screen_binned(const FrameRequest& request) const;
   bool shared_tiles(const FrameRequest& request) const;
-  bool occlusion_culled(bool tiles) const;
+  bool occlusion_culled(const FrameRequest& request, bool tiles) const;
   void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
                          uint64_t count, bool occlusion);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
@@ -152,9 +154,10 @@ class ComputeRasterizer {
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_, &hiz_pass_;
-  const vk::ComputePipeline* tile_pass_ = nullptr;     // where the device has what it needs
-  std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
-  struct ChunkBuffers {                                // one upload chunk's particle data
+  const vk::ComputePipeline* tile_pass_ = nullptr;      // where the device has what it needs
+  const vk::ComputePipeline* occluded_pass_ = nullptr;  // where occlusion culling may run
+  std::unique_ptr<GraphicsSpherePass> graphics_pass_;   // Renderer::Graphics only
+  struct ChunkBuffers {                                 // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
   };
   std::vector<ChunkBuffers> uploaded_;

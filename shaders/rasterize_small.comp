@@ -1,7 +1,7 @@
 #version 460
 // Compute rasterizer, pass 1: one thread per particle, in input or screen-binned order
-// (common/draw_particle.glsl); with occlusion culling, the sample of the particles or the rest
-// (raster_params.glsl).
+// (common/draw_particle.glsl); with occlusion culling, the sample of the particles
+// (raster_params.glsl; rasterize_occluded.comp draws the rest).
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
@@ -16,7 +16,6 @@ void main() {
     uint samples = count / stride + (count % stride != 0u ? 1u : 0u);
     draw_particle(thread * stride, thread < samples);
   } else {
-    bool sampled = pc.params.occlusion_pass == kOcclusionRest && thread % stride == 0u;
-    draw_particle(thread, thread < count && !sampled);
+    draw_particle(thread, thread < count);
   }
 }

@@ -14,7 +14,17 @@
 
 #include "raster.glsl"
 
-void draw_particle(uint slot, bool in_range) {
+// A sphere that passed pass 1's tests, for the thread that draws it.
+struct Footprint {
+  uint index;  // in the chunk
+  float radius;
+  vec3 c;     // centre in camera space
+  ivec4 box;  // pixel box, inclusive
+  bool large;
+};
+
+// Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
+bool classify_particle(uint slot, bool in_range, out Footprint f) {
   RasterParams p = pc.params;
   // The particle: the slot's own, or in screen-binned order the one sorted there
   // (common/screen_bins.glsl).
@@ -50,9 +60,16 @@ void draw_particle(uint slot, bool in_range) {
     if (splats > 0u) atomicAdd(counters.splats, splats);
     if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
   }
+  f = Footprint(index, sphere.w, c, box, large);
+  return drawn && !splat_done && !hidden;
+}
 
-  if (!drawn || splat_done || hidden) return;
-  if (large) {
+// Draws a footprint classify_particle left: a large one handed to pass 2, a small one here.
+void draw_footprint(Footprint f) {
+  RasterParams p = pc.params;
+  uint index = f.index;
+  ivec4 box = f.box;
+  if (f.large) {
     uvec2 tiles = footprint_tiles(box);
     uint items = (tiles.x * tiles.y + kTilesPerItem - 1u) / kTilesPerItem;
     LargeTiles work = LargeTiles(p.large_tiles);
@@ -68,14 +85,20 @@ void draw_particle(uint slot, bool in_range) {
   // One loop over the box's pixels, not rows then columns: lanes that run together (a
   // subgroup, or a CPU device's SIMD vector) then wait for the largest area among them, not for
   // the tallest box times the widest.
+  uint area = uint(box.z - box.x + 1) * uint(box.w - box.y + 1);
   int i = box.x, j = box.y;
   for (uint q = 0u; q < area; ++q) {
-    raster_pixel(i, j, c, sphere.w, index);
+    raster_pixel(i, j, f.c, f.radius, index);
     if (++i > box.z) {
       i = box.x;
       ++j;
     }
   }
+}
+
+void draw_particle(uint slot, bool in_range) {
+  Footprint f;
+  if (classify_particle(slot, in_range, f)) draw_footprint(f);
 }
 
 #endif

@@ -57,14 +57,15 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
 };
 const uint kRasterParamsBytes = 248u;
 
-// Occlusion culling (rasterize_small.comp, hiz.comp): pass 1 first draws a sample of the
-// particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest depth of
-// each kHizTileSide x kHizTileSide tile of the keys, and pass 1 draws the rest, dropping every
-// sphere whose nearest point lies beyond the farthest depth of all the tiles its box touches:
+// Occlusion culling (rasterize_small.comp, hiz.comp, rasterize_occluded.comp): pass 1 first draws a
+// sample of the particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest
+// depth of each kHizTileSide x kHizTileSide tile of the keys, and pass 1 draws the rest, dropping
+// every sphere whose nearest point lies beyond the farthest depth of all the tiles its box touches:
 // keys only decrease, so such a sphere cannot win a pixel (the image is the same bit for bit).
-// A dropped sphere's thread idles beside its subgroup's drawing ones, but it reads and writes
-// no keys. (Listing the survivors for a compact last pass instead measured 1.5x slower on
-// lavapipe: docs/performance.md.)
+// rasterize_occluded.comp gathers each workgroup's spheres left to draw before drawing them, so
+// dropped ones leave whole subgroups idle rather than lanes beside drawing ones. (Listing the
+// survivors for a compact last pass instead measured 1.5x slower on lavapipe, each survivor
+// read and projected twice: docs/performance.md.)
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionSample = 1u;  // the sample: thread t draws slot t * kOcclusionSampleStride
 const uint kOcclusionRest = 2u;    // every other slot, dropped where hidden behind hiz

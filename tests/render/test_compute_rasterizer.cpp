@@ -380,8 +380,13 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                           .render(p, r);
   EXPECT_FALSE(tiles.occlusion_culled);
   EXPECT_EQ(tiles.counts.occluded, 0u);
-  // Auto: off until a GPU measures it faster (docs/performance.md).
-  EXPECT_FALSE(ComputeRasterizer(context()).render(p, r).occlusion_culled);
+  // Auto: on a CPU device from kAutoOcclusionParticlesPerPixel particles a pixel; off on GPUs.
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  ASSERT_GT(double(p.size()), kAutoOcclusionParticlesPerPixel * 173 * 131);
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).occlusion_culled, cpu_device);
+  FrameRequest sparse = full_request(p, 400, 400, View::Iso);
+  ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
   EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
 }
 
