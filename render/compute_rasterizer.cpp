@@ -29,6 +29,12 @@ static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
 constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
                    kHizGroup = 256;
 
+// Occlusion culling's hiz tiles across and down an image (hiz.comp).
+std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
+  const uint32_t side = glsl::kHizTileSide;
+  return {(request.width + side - 1) / side, (request.height + side - 1) / side};
+}
+
 // Grows `buffer` to hold at least `bytes`; contents are not kept.
 void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
   if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
@@ -377,13 +383,13 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   if (occlusion) {
     const uint64_t sample_params = params + chunks_.size() * sizeof(glsl::RasterParams);
-    const uint64_t stride = glsl::kOcclusionSampleStride, side = glsl::kHizTileSide;
+    const uint64_t stride = glsl::kOcclusionSampleStride;
     const uint64_t samples = (count + stride - 1) / stride;
     vk::Grid grid = vk::grid_for((samples + kSmallGroup - 1) / kSmallGroup, max_groups);
     small_pass_.dispatch(cb, &sample_params, grid.x, grid.y);
     vk::compute_to_compute_barrier(cb);
-    const uint64_t tiles =
-        ((request.width + side - 1) / side) * ((request.height + side - 1) / side);
+    const auto [across, down] = hiz_tiles(request);
+    const uint64_t tiles = uint64_t{across} * down;
     grid = vk::grid_for((tiles + kHizGroup - 1) / kHizGroup, max_groups);
     hiz_pass_.dispatch(cb, &params, grid.x, grid.y);
     vk::compute_to_compute_barrier(cb);
@@ -446,10 +452,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   const bool occlusion = occlusion_culled(request, tiles);
   if (occlusion) {
-    const uint32_t side = glsl::kHizTileSide;
-    p.hiz_tiles_x = (request.width + side - 1) / side;
-    reserve(context_, hiz_,
-            uint64_t{p.hiz_tiles_x} * ((request.height + side - 1) / side) * sizeof(uint32_t),
+    const auto [across, down] = hiz_tiles(request);
+    p.hiz_tiles_x = across;
+    reserve(context_, hiz_, uint64_t{across} * down * sizeof(uint32_t),
             vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
   }
@@ -472,8 +477,10 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
     p.occlusion_pass = occlusion ? glsl::kOcclusionRest : glsl::kOcclusionAll;
     std::memcpy(slots + c * sizeof p, &p, sizeof p);
-    p.occlusion_pass = glsl::kOcclusionSample;
-    if (occlusion) std::memcpy(slots + (chunks + c) * sizeof p, &p, sizeof p);
+    if (occlusion) {
+      p.occlusion_pass = glsl::kOcclusionSample;
+      std::memcpy(slots + (chunks + c) * sizeof p, &p, sizeof p);
+    }
   }
 
   // Timestamps: 0 and `rastered` bracket the raster passes (record_raster), `last` ends the

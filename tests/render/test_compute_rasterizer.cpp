@@ -315,14 +315,23 @@ TEST_F(ComputeRasterizerTest, DeferredShadingGivesTheSameImage) {
   EXPECT_THROW(parse_deferred_shading("sometimes"), UsageError);
 }
 
-// Without the early depth test (every covered pixel straight to its atomicMin) the keys are the
-// same bit for bit: the test only skips atomics that could not lower a key.
-TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
+// The scene of the pass-1 variant tests: 20011 random spheres (radii scaled by `radius_scale`)
+// and one big enough for the large pass, with depth and IDs asked for and a splat threshold
+// that fast quality uses.
+Scene variant_scene(double radius_scale) {
   Particles p = random_particles(20011, 17);
+  for (auto& s : p.spheres) s.radius *= radius_scale;
   p.spheres[9] = {0.5, 0.5, 0.5, 0.15};  // a footprint for the large pass
   FrameRequest r = full_request(p, 173, 131, View::Iso);
   r.want_depth = r.want_ids = true;
   r.splat_below_px = 1.5;
+  return {"variants", std::move(p), r};
+}
+
+// Without the early depth test (every covered pixel straight to its atomicMin) the keys are the
+// same bit for bit: the test only skips atomics that could not lower a key.
+TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
+  auto [name, p, r] = variant_scene(1.0);
   const std::vector<RasterOptions> variants = {
       {.screen_bins = ScreenBins::Off},
       {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
@@ -342,13 +351,8 @@ TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
 // Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
 // for bit; in a scene this dense it drops many. It never applies to shared tiles.
 TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
-  Particles p = random_particles(20011, 17);
-  for (auto& s : p.spheres) s.radius *= 2.5;  // overlapping: most spheres hidden
-  p.spheres[9] = {0.5, 0.5, 0.5, 0.15};       // a footprint for the large pass
-  p.spheres[11].x = std::nan("");             // skipped, and counted so either way
-  FrameRequest r = full_request(p, 173, 131, View::Iso);
-  r.want_depth = r.want_ids = true;
-  r.splat_below_px = 1.5;
+  auto [name, p, r] = variant_scene(2.5);  // overlapping: most spheres hidden
+  p.spheres[11].x = std::nan("");          // skipped, and counted so either way
   const std::vector<RasterOptions> variants = {
       {.screen_bins = ScreenBins::Off},
       {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
