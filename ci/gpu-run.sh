@@ -38,7 +38,7 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
 fi
 if [[ $stages == *" quick "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests=${QUICK_TESTS:-demo_|insitu_|Session|BackgroundWrite|CApi|InsituCuda|gpu_mpi|LaterReadback|Occlusion|EarlyDepth}
+  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|DemCuda|demo_|insitu_|Session|BackgroundWrite|CApi|InsituCuda|gpu_mpi|LaterReadback|Occlusion|EarlyDepth}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 120 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"

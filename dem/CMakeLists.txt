@@ -26,7 +26,13 @@ endif()
 # The CUDA backend: kernels (.cu, nvcc, C++17) run the shared per-particle functions; host code is
 # C++20. No FMA contraction in the kernels, so each operation rounds as it does on the CPU.
 if(VKINSITU_CUDA)
-  add_library(vkinsitu_dem_cuda STATIC cuda/cuda_simulation.cpp cuda/dem_kernels.cu)
+  add_library(vkinsitu_dem_cuda STATIC
+    cuda/cuda_simulation.cpp
+    cuda/dem_kernels.cu
+    cuda/device_state.cpp
+    cuda/exchange_kernels.cu
+    cuda/slab_exchange.cpp
+  )
   target_link_libraries(vkinsitu_dem_cuda PUBLIC vkinsitu_dem CUDA::cudart_static)
   target_compile_options(vkinsitu_dem_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 

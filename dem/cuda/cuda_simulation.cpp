@@ -10,18 +10,13 @@
 #include "dem/cell_list.hpp"
 #include "dem/cuda/dem_kernels.hpp"
 #include "dem/cuda/device_array.hpp"
+#include "dem/cuda/device_state.hpp"
+#include "dem/cuda/slab_exchange.hpp"
 #include "dem/simulation.hpp"
 #include "util/error.hpp"
 
 namespace vki::dem {
 namespace {
-
-const DemConfig& single_rank(const DemConfig& config, const Domain& domain) {
-  VKI_REQUIRE(domain.size() == 1, UsageError,
-              "dem: the CUDA backend runs on one rank, but the domain has "
-                  << domain.size() << " ranks; run one rank per simulation or use the CPU backend");
-  return config;
-}
 
 // The CPU simulation validates the configuration and particles, builds the initial state and
 // the step parameters; the CUDA backend starts from exactly that.
@@ -29,6 +24,7 @@ struct HostStart {
   ParticleState state;
   StepParameters parameters;
   CellView cells;  // geometry only: the device fills start and entries
+  Slab slab;
 };
 
 HostStart host_start(const DemConfig& config, Domain& domain,
@@ -36,7 +32,7 @@ HostStart host_start(const DemConfig& config, Domain& domain,
   const Simulation host(config, domain, 1, particles);
   const double cell = host.parameters().cell_size;
   const CellList cells(config.box, cell, host.slab().lo - cell, host.slab().hi + cell);
-  return {host.state(), host.step_parameters(), cells.view()};
+  return {host.state(), host.step_parameters(), cells.view(), host.slab()};
 }
 
 }  // namespace
@@ -54,106 +50,105 @@ std::string cuda_device_name() {
   return properties.name;
 }
 
-struct CudaSimulation::Device {
-  Device(const HostStart& start, std::size_t count)
-      : parameters(start.parameters), cells(start.cells) {
+namespace {
+
+// The step stream and the events that order it with a renderer's stream; first in Device, so the
+// device is checked for before any allocation and the stream outlives the arrays.
+struct StepStream {
+  StepStream() {
     cuda_device_name();  // a clear error when there is no device
     VKI_CUDA_CHECK(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
     VKI_CUDA_CHECK(cudaEventCreateWithFlags(&stepped, cudaEventDisableTiming));
     VKI_CUDA_CHECK(cudaEventCreateWithFlags(&rendered, cudaEventDisableTiming));
-    const ParticleState& s = start.state;
-    for (auto [device, host] : {std::pair{&x, &s.x},
-                                {&y, &s.y},
-                                {&z, &s.z},
-                                {&vx, &s.vx},
-                                {&vy, &s.vy},
-                                {&vz, &s.vz},
-                                {&wx, &s.wx},
-                                {&wy, &s.wy},
-                                {&wz, &s.wz},
-                                {&radius, &s.radius},
-                                {&spring_x, &s.spring_x},
-                                {&spring_y, &s.spring_y},
-                                {&spring_z, &s.spring_z}}) {
-      *device = DeviceArray<double>(host->size());
-      device->upload(*host, stream);
-    }
-    for (auto* force : {&fx, &fy, &fz, &tx, &ty, &tz}) {
-      *force = DeviceArray<double>(count);
-      VKI_CUDA_CHECK(cudaMemsetAsync(force->data(), 0, force->bytes(), stream));
-    }
-    id = DeviceArray<uint32_t>(count);
-    id.upload(s.id, stream);
-    partner = DeviceArray<uint32_t>(s.contact_partner.size());
-    partner.upload(s.contact_partner, stream);
-
-    const std::size_t cell_count = static_cast<std::size_t>(cells.n[0]) * cells.n[1] * cells.n[2];
-    VKI_REQUIRE(cell_count <= INT_MAX, UsageError,
-                "dem: the box holds " << cell_count << " cells, more than the cell index range ("
-                                      << INT_MAX << "); use a smaller box or larger particles");
-    cell_total = static_cast<uint32_t>(cell_count);
-    key_bits = std::max(1, static_cast<int>(std::bit_width(cell_total - 1u)));
-    cell_of = DeviceArray<uint32_t>(count);
-    sorted_cell = DeviceArray<uint32_t>(count);
-    entries = DeviceArray<uint32_t>(count);
-    order = DeviceArray<uint32_t>(count);
-    std::vector<uint32_t> ascending(count);
-    std::iota(ascending.begin(), ascending.end(), 0u);
-    order.upload(ascending, stream);
-    start_of_cell = DeviceArray<uint32_t>(cell_count + 1);
-    scratch = DeviceArray<unsigned char>(
-        kernels::sort_scratch_bytes(static_cast<uint32_t>(count), key_bits));
-    cells.start = start_of_cell.data();
-    cells.entries = entries.data();
-    VKI_CUDA_CHECK(cudaStreamSynchronize(stream));  // the host vectors may go now
   }
-
-  ~Device() {
+  ~StepStream() {
     cudaStreamSynchronize(stream);  // nothing to report from a destructor
     cudaEventDestroy(rendered);
     cudaEventDestroy(stepped);
     cudaStreamDestroy(stream);
   }
+  StepStream(const StepStream&) = delete;
+  StepStream& operator=(const StepStream&) = delete;
 
-  ParticleArrays arrays() const {
-    return {x.data(),       y.data(),  z.data(),       vx.data(),       vy.data(),
-            vz.data(),      wx.data(), wy.data(),      wz.data(),       radius.data(),
-            id.data(),      fx.data(), fy.data(),      fz.data(),       tx.data(),
-            ty.data(),      tz.data(), partner.data(), spring_x.data(), spring_y.data(),
-            spring_z.data()};
+  cudaStream_t stream = nullptr;
+  cudaEvent_t stepped = nullptr, rendered = nullptr;
+};
+
+}  // namespace
+
+struct CudaSimulation::Device {
+  // On several ranks the arrays start with room for half as many particles again (migration
+  // and ghosts), so that reallocation is rare.
+  Device(const HostStart& start, std::size_t id_count, int ranks, double halo_width)
+      : parameters(start.parameters),
+        cells(start.cells),
+        particles(start.state,
+                  ranks == 1 ? start.state.local_count : start.state.local_count * 3 / 2,
+                  streams.stream),
+        exchange(start.slab, halo_width) {
+    const std::size_t cell_count = static_cast<std::size_t>(cells.n[0]) * cells.n[1] * cells.n[2];
+    VKI_REQUIRE(cell_count <= INT_MAX, UsageError,
+                "dem: the box holds " << cell_count << " cells, more than the cell index range ("
+                                      << INT_MAX << "); use a smaller box or larger particles");
+    cell_total = static_cast<uint32_t>(cell_count);
+    // Keys are cell << 32 | id. On one rank index order is id order (nothing reorders the
+    // particles), so a stable sort on the cell bits alone lists each cell by id; on several,
+    // migration reorders them and the sort takes the id bits too.
+    const int id_bits = std::max(1, static_cast<int>(std::bit_width(id_count)));
+    begin_bit = ranks == 1 ? 32 : 32 - id_bits;
+    end_bit = 32 + std::max(1, static_cast<int>(std::bit_width(cell_total - 1u)));
+    start_of_cell = DeviceArray<uint32_t>(cell_count + 1);
+    cells.start = start_of_cell.data();
+    fit_cell_list();
+  }
+
+  ~Device() { cudaStreamSynchronize(streams.stream); }  // before the arrays go
+
+  // The cell list's arrays follow the particles' capacity.
+  void fit_cell_list() {
+    const std::size_t capacity = particles.capacity();
+    if (order.size() >= capacity && order.size() > 0) return;
+    const std::size_t room = std::max<std::size_t>(capacity, 1);
+    key = DeviceArray<uint64_t>(room);
+    sorted_key = DeviceArray<uint64_t>(room);
+    entries = DeviceArray<uint32_t>(room);
+    order = DeviceArray<uint32_t>(room);
+    std::vector<uint32_t> ascending(room);
+    std::iota(ascending.begin(), ascending.end(), 0u);
+    order.upload(ascending, stream);
+    scratch = DeviceArray<unsigned char>(
+        kernels::sort_scratch_bytes(static_cast<uint32_t>(room), begin_bit, end_bit));
+    cells.entries = entries.data();
+    VKI_CUDA_CHECK(cudaStreamSynchronize(stream));  // the host vector may go now
   }
 
   std::size_t bytes() const {
-    std::size_t total = scratch.bytes() + id.bytes() + partner.bytes() + cell_of.bytes() +
-                        sorted_cell.bytes() + entries.bytes() + order.bytes() +
-                        start_of_cell.bytes();
-    for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &radius, &fx, &fy, &fz, &tx,
-                          &ty, &tz, &spring_x, &spring_y, &spring_z})
-      total += a->bytes();
-    return total;
+    return particles.bytes() + exchange.bytes() + scratch.bytes() + key.bytes() +
+           sorted_key.bytes() + entries.bytes() + order.bytes() + start_of_cell.bytes();
   }
 
+  StepStream streams;
+  const cudaStream_t stream = streams.stream;
   StepParameters parameters;
   CellView cells;
   uint32_t cell_total = 0;
-  int key_bits = 1;
-  cudaStream_t stream = nullptr;
-  cudaEvent_t stepped = nullptr, rendered = nullptr;
-  DeviceArray<double> x, y, z, vx, vy, vz, wx, wy, wz, radius;
-  DeviceArray<double> fx, fy, fz, tx, ty, tz;
-  DeviceArray<double> spring_x, spring_y, spring_z;
-  DeviceArray<uint32_t> id, partner;
-  DeviceArray<uint32_t> cell_of, sorted_cell, entries, order, start_of_cell;
+  int begin_bit = 32, end_bit = 33;
+  DeviceState particles;
+  SlabExchange exchange;
+  DeviceArray<uint64_t> key, sorted_key;
+  DeviceArray<uint32_t> entries, order, start_of_cell;
   DeviceArray<unsigned char> scratch;
 };
 
 CudaSimulation::CudaSimulation(const DemConfig& config, Domain& domain)
-    : CudaSimulation(config, domain, jittered_lattice(single_rank(config, domain))) {}
+    : CudaSimulation(config, domain, jittered_lattice(config)) {}
 
 CudaSimulation::CudaSimulation(const DemConfig& config, Domain& domain,
                                const std::vector<InitialParticle>& particles)
-    : config_(single_rank(config, domain)), derived_(derive(config)), count_(particles.size()) {
-  device_ = std::make_unique<Device>(host_start(config, domain, particles), count_);
+    : config_(config), derived_(derive(config)), domain_(domain) {
+  const HostStart start = host_start(config, domain, particles);
+  count_ = start.state.local_count;
+  device_ = std::make_unique<Device>(start, particles.size(), domain.size(), derived_.cell_size);
 }
 
 CudaSimulation::~CudaSimulation() = default;
@@ -166,18 +161,22 @@ std::size_t CudaSimulation::device_bytes() const { return device_->bytes(); }
 
 void CudaSimulation::step() {
   Device& d = *device_;
-  const uint32_t n = static_cast<uint32_t>(count_);
-  const ParticleArrays a = d.arrays();
-  kernels::compute_cells(n, d.x.data(), d.y.data(), d.z.data(), d.cells, d.cell_of.data(),
-                         d.stream);
-  kernels::sort_by_cell(d.scratch.data(), d.scratch.bytes(), d.cell_of.data(), d.sorted_cell.data(),
-                        d.order.data(), d.entries.data(), n, d.key_bits, d.stream);
-  kernels::find_cell_starts(d.sorted_cell.data(), n, d.cell_total, d.start_of_cell.data(),
+  if (domain_.size() > 1) {
+    migrated_ += d.exchange.run(d.particles, count_, ghosts_, domain_, d.stream);
+    d.fit_cell_list();
+  }
+  const auto owned = static_cast<uint32_t>(count_);
+  const auto total = static_cast<uint32_t>(count_ + ghosts_);
+  const ParticleArrays a = d.particles.arrays();
+  kernels::compute_cell_keys(total, a.x, a.y, a.z, a.id, d.cells, d.key.data(), d.stream);
+  kernels::sort_by_cell(d.scratch.data(), d.scratch.bytes(), d.key.data(), d.sorted_key.data(),
+                        d.order.data(), d.entries.data(), total, d.begin_bit, d.end_bit, d.stream);
+  kernels::find_cell_starts(d.sorted_key.data(), total, d.cell_total, d.start_of_cell.data(),
                             d.stream);
   StepParameters p = d.parameters;
   p.time = time_;
-  kernels::compute_forces(n, p, a, d.cells, d.stream);
-  kernels::integrate(n, config_.density, derived_.dt, a, d.stream);
+  kernels::compute_forces(owned, p, a, d.cells, d.stream);
+  kernels::integrate(owned, config_.density, derived_.dt, a, d.stream);
   ++steps_;
   time_ = steps_ * derived_.dt;  // as the CPU counts time, so the gas jets agree
 }
@@ -196,43 +195,19 @@ void CudaSimulation::write_render_particles(float* xyzr, float* speed,
                   << " is not 16-byte aligned (it holds float4 records)");
   Device& d = *device_;
   // The render stream waits for the last step; the next step waits for the export.
-  VKI_CUDA_CHECK(cudaEventRecord(d.stepped, d.stream));
-  VKI_CUDA_CHECK(cudaStreamWaitEvent(stream, d.stepped, 0));
-  kernels::write_render_particles(static_cast<uint32_t>(count_), d.arrays(), origin.data(), xyzr,
-                                  speed, stream);
-  VKI_CUDA_CHECK(cudaEventRecord(d.rendered, stream));
-  VKI_CUDA_CHECK(cudaStreamWaitEvent(d.stream, d.rendered, 0));
+  VKI_CUDA_CHECK(cudaEventRecord(d.streams.stepped, d.stream));
+  VKI_CUDA_CHECK(cudaStreamWaitEvent(stream, d.streams.stepped, 0));
+  kernels::write_render_particles(static_cast<uint32_t>(count_), d.particles.arrays(),
+                                  origin.data(), xyzr, speed, stream);
+  VKI_CUDA_CHECK(cudaEventRecord(d.streams.rendered, stream));
+  VKI_CUDA_CHECK(cudaStreamWaitEvent(d.stream, d.streams.rendered, 0));
 }
+
+uint64_t CudaSimulation::global_count() { return domain_.sum(uint64_t{count_}); }
 
 ParticleState CudaSimulation::download() const {
   const Device& d = *device_;
-  ParticleState s;
-  for (auto [device, host] : {std::pair{&d.x, &s.x},
-                              {&d.y, &s.y},
-                              {&d.z, &s.z},
-                              {&d.vx, &s.vx},
-                              {&d.vy, &s.vy},
-                              {&d.vz, &s.vz},
-                              {&d.wx, &s.wx},
-                              {&d.wy, &s.wy},
-                              {&d.wz, &s.wz},
-                              {&d.radius, &s.radius},
-                              {&d.fx, &s.fx},
-                              {&d.fy, &s.fy},
-                              {&d.fz, &s.fz},
-                              {&d.tx, &s.tx},
-                              {&d.ty, &s.ty},
-                              {&d.tz, &s.tz},
-                              {&d.spring_x, &s.spring_x},
-                              {&d.spring_y, &s.spring_y},
-                              {&d.spring_z, &s.spring_z}}) {
-    device->download(*host, d.stream);
-  }
-  d.id.download(s.id, d.stream);
-  d.partner.download(s.contact_partner, d.stream);
-  synchronize();
-  s.local_count = count_;
-  return s;
+  return d.particles.download(count_ + ghosts_, count_, d.stream);
 }
 
 }  // namespace vki::dem

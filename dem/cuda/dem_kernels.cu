@@ -17,20 +17,22 @@ __device__ uint32_t thread_index() { return blockIdx.x * blockDim.x + threadIdx.
 void check_launch() { VKI_CUDA_CHECK(cudaGetLastError()); }
 
 __global__ void cells_kernel(uint32_t count, const double* x, const double* y, const double* z,
-                             CellView cells, uint32_t* cell_of) {
+                             const uint32_t* id, CellView cells, uint64_t* key) {
   const uint32_t i = thread_index();
-  if (i < count) cell_of[i] = static_cast<uint32_t>(cell_of_position(cells, x[i], y[i], z[i]));
+  if (i >= count) return;
+  const auto cell = static_cast<uint64_t>(cell_of_position(cells, x[i], y[i], z[i]));
+  key[i] = cell << 32 | id[i];
 }
 
 // Binary search: the first sorted entry whose cell is not below c.
-__global__ void starts_kernel(const uint32_t* sorted_cell, uint32_t count, uint32_t cell_count,
+__global__ void starts_kernel(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
                               uint32_t* start) {
   const uint32_t c = thread_index();
   if (c > cell_count) return;
   uint32_t lo = 0, hi = count;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (sorted_cell[mid] < c) {
+    if (sorted_key[mid] >> 32 < c) {
       lo = mid + 1;
     } else {
       hi = mid;
@@ -62,31 +64,33 @@ __global__ void render_kernel(uint32_t count, ParticleArrays a, double ox, doubl
 
 }  // namespace
 
-void compute_cells(uint32_t count, const double* x, const double* y, const double* z,
-                   const CellView& cells, uint32_t* cell_of, cudaStream_t stream) {
+void compute_cell_keys(uint32_t count, const double* x, const double* y, const double* z,
+                       const uint32_t* id, const CellView& cells, uint64_t* key,
+                       cudaStream_t stream) {
   if (count == 0) return;
-  cells_kernel<<<blocks_for(count, kBlock), kBlock, 0, stream>>>(count, x, y, z, cells, cell_of);
+  cells_kernel<<<blocks_for(count, kBlock), kBlock, 0, stream>>>(count, x, y, z, id, cells, key);
   check_launch();
 }
 
-std::size_t sort_scratch_bytes(uint32_t count, int key_bits) {
+std::size_t sort_scratch_bytes(uint32_t count, int begin_bit, int end_bit) {
   std::size_t bytes = 0;
   VKI_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(
-      nullptr, bytes, static_cast<const uint32_t*>(nullptr), static_cast<uint32_t*>(nullptr),
-      static_cast<const uint32_t*>(nullptr), static_cast<uint32_t*>(nullptr), count, 0, key_bits));
+      nullptr, bytes, static_cast<const uint64_t*>(nullptr), static_cast<uint64_t*>(nullptr),
+      static_cast<const uint32_t*>(nullptr), static_cast<uint32_t*>(nullptr), count, begin_bit,
+      end_bit));
   return bytes;
 }
 
-void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint32_t* cell_of,
-                  uint32_t* sorted_cell, const uint32_t* order, uint32_t* entries, uint32_t count,
-                  int key_bits, cudaStream_t stream) {
-  VKI_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(scratch, scratch_bytes, cell_of, sorted_cell,
-                                                 order, entries, count, 0, key_bits, stream));
+void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint64_t* key,
+                  uint64_t* sorted_key, const uint32_t* order, uint32_t* entries, uint32_t count,
+                  int begin_bit, int end_bit, cudaStream_t stream) {
+  VKI_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(scratch, scratch_bytes, key, sorted_key, order,
+                                                 entries, count, begin_bit, end_bit, stream));
 }
 
-void find_cell_starts(const uint32_t* sorted_cell, uint32_t count, uint32_t cell_count,
+void find_cell_starts(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
                       uint32_t* start, cudaStream_t stream) {
-  starts_kernel<<<blocks_for(cell_count + 1, kBlock), kBlock, 0, stream>>>(sorted_cell, count,
+  starts_kernel<<<blocks_for(cell_count + 1, kBlock), kBlock, 0, stream>>>(sorted_key, count,
                                                                            cell_count, start);
   check_launch();
 }

@@ -14,19 +14,21 @@
 
 namespace vki::dem::kernels {
 
-// cell_of[i] = the window cell of particle i, as CellList::build() computes it.
-void compute_cells(uint32_t count, const double* x, const double* y, const double* z,
-                   const CellView& cells, uint32_t* cell_of, cudaStream_t stream);
+// key[i] = (window cell of particle i, as CellList::build() computes it) << 32 | id[i].
+void compute_cell_keys(uint32_t count, const double* x, const double* y, const double* z,
+                       const uint32_t* id, const CellView& cells, uint64_t* key,
+                       cudaStream_t stream);
 
-// Scratch bytes sort_by_cell() needs for `count` particles and cells below 2^key_bits.
-std::size_t sort_scratch_bytes(uint32_t count, int key_bits);
-// Stable radix sort of (cell_of, order) into (sorted_cell, entries): with order = 0, 1, 2, ...
-// (ids, on one rank) each cell lists its particles in ascending id, as on the CPU.
-void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint32_t* cell_of,
-                  uint32_t* sorted_cell, const uint32_t* order, uint32_t* entries, uint32_t count,
-                  int key_bits, cudaStream_t stream);
+// Scratch bytes sort_by_cell() needs for `count` particles and key bits [begin_bit, end_bit).
+std::size_t sort_scratch_bytes(uint32_t count, int begin_bit, int end_bit);
+// Stable radix sort of (key, order) into (sorted_key, entries) on key bits [begin_bit, end_bit):
+// with order = 0, 1, 2, ... each cell lists its particles in ascending id, as on the CPU, when
+// the bits cover the ids, or when they cover the cell only and index order is id order.
+void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint64_t* key,
+                  uint64_t* sorted_key, const uint32_t* order, uint32_t* entries, uint32_t count,
+                  int begin_bit, int end_bit, cudaStream_t stream);
 // start[c] = the first entry of cell c, for c in [0, cell_count]; start[cell_count] = count.
-void find_cell_starts(const uint32_t* sorted_cell, uint32_t count, uint32_t cell_count,
+void find_cell_starts(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
                       uint32_t* start, cudaStream_t stream);
 
 // particle_force() for particles [0, count): forces, torques and spring history.

@@ -1,9 +1,11 @@
 // A typed array in CUDA device memory with one owner (move-only), and the stream-ordered copies
-// between it and a host vector that the CUDA backend needs to upload and download its state.
+// between it and a host vector that the CUDA backend needs to upload and download its state;
+// grow() enlarges it keeping a prefix, for a rank's particle count that changes with migration.
 #pragma once
 
 #include <cuda_runtime.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -42,10 +44,26 @@ class DeviceArray {
                 "dem: uploading " << host.size() << " values into a device array of " << count_);
     VKI_CUDA_CHECK(cudaMemcpyAsync(data_, host.data(), bytes(), cudaMemcpyHostToDevice, stream));
   }
-  // Resizes host; the values are there once the stream has synchronized.
-  void download(std::vector<T>& host, cudaStream_t stream) const {
-    host.resize(count_);
-    VKI_CUDA_CHECK(cudaMemcpyAsync(host.data(), data_, bytes(), cudaMemcpyDeviceToHost, stream));
+  // The first `count` values into host (resized); there once the stream has synchronized.
+  void download(std::vector<T>& host, std::size_t count, cudaStream_t stream) const {
+    VKI_REQUIRE(count <= count_, Error,
+                "dem: downloading " << count << " values from a device array of " << count_);
+    host.resize(count);
+    VKI_CUDA_CHECK(
+        cudaMemcpyAsync(host.data(), data_, count * sizeof(T), cudaMemcpyDeviceToHost, stream));
+  }
+  void download(std::vector<T>& host, cudaStream_t stream) const { download(host, count_, stream); }
+  // Reallocates for `count` values (not fewer than now) keeping the first `keep`; the rest of
+  // the new array is undefined. Stream-ordered copy; the old memory is freed after it.
+  void grow(std::size_t count, std::size_t keep, cudaStream_t stream) {
+    if (count <= count_) return;
+    DeviceArray bigger(count);
+    if (const std::size_t kept = std::min(keep, count_); kept > 0) {
+      VKI_CUDA_CHECK(
+          cudaMemcpyAsync(bigger.data_, data_, kept * sizeof(T), cudaMemcpyDeviceToDevice, stream));
+    }
+    VKI_CUDA_CHECK(cudaStreamSynchronize(stream));  // before cudaFree of the old array
+    *this = std::move(bigger);
   }
 
  private:

@@ -30,6 +30,17 @@ if(VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
 
+# The CUDA backend on 3 ranks of one GPU against 1 rank: SKIPPED without a device.
+if(VKINSITU_CUDA AND VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(test_dem_mpi_cuda test_dem_mpi_cuda.cpp)
+  target_link_libraries(test_dem_mpi_cuda PRIVATE vkinsitu_dem_cuda vkinsitu_dem_mpi GTest::gtest)
+  add_test(NAME dem_mpi_cuda_np3
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 3 $<TARGET_FILE:test_dem_mpi_cuda>)
+  set_tests_properties(dem_mpi_cuda_np3 PROPERTIES
+                       TIMEOUT 300 LABELS "dem;mpi;gpu" ENVIRONMENT "${_dem_mpi_env}"
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endif()
+
 # The CUDA backend against the CPU one, on the GPU CUDA uses: SKIPPED without a device.
 if(VKINSITU_CUDA)
   add_executable(test_dem_cuda test_dem_cuda.cpp)

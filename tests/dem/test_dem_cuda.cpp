@@ -1,7 +1,8 @@
 // The CUDA backend against the CPU backend: the same scene gives the same trajectories (bit for
 // bit without gas, to the last bits of the device's sin/exp with the gas jets on), head-on and
 // wall collisions rebound with the set restitution, the renderer export carries the state, and
-// several ranks or a bad buffer are refused. Without a CUDA device the GPU tests report SKIPPED.
+// a bad buffer is refused. Without a CUDA device the GPU tests report SKIPPED (several ranks:
+// test_dem_mpi_cuda.cpp).
 #include <cuda_runtime.h>
 #include <gtest/gtest.h>
 
@@ -238,29 +239,6 @@ TEST(DemCuda, RenderExportRejectsBadBuffers) {
   EXPECT_THROW(sim.write_render_particles(nullptr, nullptr, {0, 0, 0}, sim.stream()), UsageError);
   EXPECT_THROW(sim.write_render_particles(xyzr.data() + 1, nullptr, {0, 0, 0}, sim.stream()),
                UsageError);
-}
-
-class TwoRanks final : public Domain {
- public:
-  int rank() const override { return 0; }
-  int size() const override { return 2; }
-  std::vector<double> exchange_with_neighbours(const std::vector<double>&,
-                                               const std::vector<double>&) override {
-    return {};
-  }
-  double sum(double value) override { return value; }
-  uint64_t sum(uint64_t value) override { return value; }
-};
-
-// Refused before any device is touched, so this runs everywhere.
-TEST(DemCuda, RefusesSeveralRanks) {
-  TwoRanks domain;
-  try {
-    CudaSimulation sim(small_bed(), domain);
-    FAIL() << "two ranks were accepted";
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("one rank"), std::string::npos) << e.what();
-  }
 }
 
 TEST(DemCuda, NoDeviceIsAClearError) {

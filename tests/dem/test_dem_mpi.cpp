@@ -4,28 +4,15 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
-#include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include "dem/mpi_domain.hpp"
 #include "dem/simulation.hpp"
 #include "tests/dem/agitated_lattice.hpp"
+#include "tests/dem/mpi_support.hpp"
 
 namespace vki::dem {
 namespace {
-
-int world_rank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-int world_size() {
-  int size = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
 
 DemConfig bed(uint32_t particles) {
   DemConfig c;
@@ -33,35 +20,6 @@ DemConfig bed(uint32_t particles) {
   c.box = {0.04, 0.016, 0.05};
   c.gas.bed_height = 0.03;
   return c;
-}
-
-// Record per owned particle: id, position, velocity; all ranks' records on rank 0, by id.
-constexpr int kRecord = 7;
-std::vector<double> gather_by_id(const ParticleState& s) {
-  std::vector<double> mine;
-  for (std::size_t i = 0; i < s.local_count; ++i) {
-    mine.insert(mine.end(),
-                {static_cast<double>(s.id[i]), s.x[i], s.y[i], s.z[i], s.vx[i], s.vy[i], s.vz[i]});
-  }
-  const int count = static_cast<int>(mine.size());
-  std::vector<int> counts(world_size()), offsets(world_size(), 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  for (int r = 1; r < world_size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(world_rank() == 0 ? offsets.back() + counts.back() : 0);
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-              0, MPI_COMM_WORLD);
-  std::vector<double> sorted(all.size());
-  const std::size_t n = all.size() / kRecord;
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto id = static_cast<std::size_t>(all[k * kRecord]);
-    if (id < n) std::copy_n(&all[k * kRecord], kRecord, &sorted[id * kRecord]);
-  }
-  return sorted;  // a missing or duplicated id leaves a zero record behind
-}
-
-double broadcast(double value) {
-  MPI_Bcast(&value, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  return value;
 }
 
 TEST(DemMpi, MigrationConservesParticlesWhileSettling) {
@@ -118,39 +76,12 @@ TEST(DemMpi, ThreeRanksMatchOneRankExactly) {
     split.step();
   }
   EXPECT_GT(domain.sum(split.migrated_count()), 20u);
-  const std::vector<double> all = gather_by_id(split.state());
-  double max_difference = 0.0, moved = 0.0;
-  if (world_rank() == 0) {
-    const ParticleState& r = reference.state();
-    if (all.size() != r.local_count * kRecord) max_difference = INFINITY;
-    for (std::size_t i = 0; i < r.local_count && max_difference < INFINITY; ++i) {
-      const double* q = &all[r.id[i] * kRecord];
-      const double expected[kRecord] = {
-          static_cast<double>(r.id[i]), r.x[i], r.y[i], r.z[i], r.vx[i], r.vy[i], r.vz[i]};
-      for (int k = 0; k < kRecord; ++k) {
-        max_difference = std::max(max_difference, std::abs(q[k] - expected[k]));
-      }
-      moved = std::max(moved, std::abs(r.x[i] - start[r.id[i]].x));
-    }
-  }
-  EXPECT_EQ(broadcast(max_difference), 0.0);
-  EXPECT_GT(broadcast(moved), c.radius) << "nothing moved: the comparison would be empty";
+  const Departure d = departure_from(split.state(), reference.state(), start);
+  EXPECT_EQ(d.max_difference, 0.0);
+  EXPECT_GT(d.moved, c.radius) << "nothing moved: the comparison would be empty";
 }
 
 }  // namespace
 }  // namespace vki::dem
 
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  testing::InitGoogleTest(&argc, argv);
-  // One report, from rank 0; the verdicts are the same everywhere.
-  if (vki::dem::world_rank() != 0) {
-    delete testing::UnitTest::GetInstance()->listeners().Release(
-        testing::UnitTest::GetInstance()->listeners().default_result_printer());
-  }
-  const int local = RUN_ALL_TESTS();
-  int result = 0;
-  MPI_Allreduce(&local, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return result;
-}
+int main(int argc, char** argv) { return vki::dem::run_mpi_tests(argc, argv); }
