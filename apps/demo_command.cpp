@@ -91,9 +91,12 @@ int run_demo(const DemoFlags& flags) {
 #endif
   DemoFlags f = flags;
 #ifdef VKINSITU_HAVE_CUDA
-  if (machine.cuda && wants_cuda(f, true, ranks->size())) f.device = cuda_vulkan_device(f.device);
-  // GGG combines on the CUDA device current at initialize: one per rank, by local rank.
-  if (machine.cuda && f.pipeline == "ggg") cuda::bind_local_rank_device();
+  // The CUDA DEM and the GGG combine use the CUDA device current on this thread: one per rank,
+  // by local rank; the zero-copy buffers need Vulkan to render on that same GPU.
+  if (machine.cuda && (wants_cuda(f, true) || f.pipeline == "ggg")) {
+    const int cuda_device = cuda::bind_local_rank_device();
+    if (wants_cuda(f, true)) f.device = cuda_vulkan_device(f.device, cuda_device);
+  }
 #endif
   const vk::DeviceInfo device = resolve_device(f.device);
   machine.gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
@@ -156,8 +159,8 @@ Run add_demo_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option(
       "--backend", f->backend,
-      "DEM backend: cpu | cuda (default: cuda with a CUDA device and build, one rank and "
-      "no --async, else cpu)");
+      "DEM backend: cpu | cuda (default: cuda with a CUDA device and build and no --async, "
+      "else cpu)");
   cmd->add_option("--threads", f->threads, "DEM threads per rank (default: the cores per rank)");
   cmd->add_option("--camera", f->camera, "eye=x,y,z:target=x,y,z:up=x,y,z:fov=DEG");
   cmd->add_option("--view", f->view,

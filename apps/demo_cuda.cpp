@@ -11,19 +11,31 @@ namespace vki::apps {
 
 bool cuda_machine() { return cuda::cuda_device_count() > 0; }
 
-std::string cuda_vulkan_device(const std::string& requested) {
-  return requested == "auto" ? cuda::vulkan_device_request(0) : requested;
+std::string cuda_vulkan_device(const std::string& requested, int cuda_device) {
+  return requested == "auto" ? cuda::vulkan_device_request(cuda_device) : requested;
 }
 
 void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
                   DemoVisualizer& visualizer, DemoProgress& progress, double& simulation_ms) {
   dem::CudaSimulation simulation(plan.dem, domain);
-  const vki_particle_buffers buffers = context.allocate(
-      simulation.local_count(), VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, /*with_scalar=*/true);
+  // On several ranks particles migrate: the buffers have room for half as many again as the
+  // rank starts with, the frame says how many it holds, and a rank that outgrows them
+  // allocates anew (rarely: the bed keeps its slabs roughly even).
+  const auto room_for = [&](std::size_t count) {
+    return std::max<std::size_t>(1, domain.size() == 1 ? count : count + count / 2);
+  };
+  std::size_t room = room_for(simulation.local_count());
+  vki_particle_buffers buffers =
+      context.allocate(room, VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, /*with_scalar=*/true);
   // Positions are absolute (the API's origin is 0): the bed sits near the origin, well inside
   // float32's precision.
   const auto frame = [&](uint64_t step) {
     const Clock::time_point start = Clock::now();
+    if (simulation.local_count() > room) {
+      room = room_for(simulation.local_count());
+      buffers = context.allocate(room, VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, true);
+    }
+    context.set_particle_count(simulation.local_count());
     simulation.write_render_particles(static_cast<float*>(buffers.x),
                                       static_cast<float*>(buffers.scalar), {0.0, 0.0, 0.0},
                                       simulation.stream());

@@ -2,7 +2,8 @@
 // dem::CudaSimulation on the GPU, visualized with zero copy. The in situ API allocates the
 // particle buffers in CUDA memory (vki_allocate_particles, VKI_MEMORY_CUDA); at every visualized
 // step the DEM writes positions, radii and speeds straight into them, device to device, and
-// vki_visualize renders them in place. Nothing crosses to the host but the image.
+// vki_visualize renders them in place. Nothing crosses to the host but the image, and, under
+// mpirun, each step's slab edges (dem/cuda/slab_exchange.hpp).
 #pragma once
 
 #include <string>
@@ -18,8 +19,8 @@ namespace vki::apps {
 // Whether this process sees a CUDA device.
 bool cuda_machine();
 // The --device request the Vulkan side must use: `requested`, or for "auto" the Vulkan device
-// that is the current CUDA device (by UUID), which the zero-copy buffers require.
-std::string cuda_vulkan_device(const std::string& requested);
+// that is CUDA device `cuda_device` (by UUID), which the zero-copy buffers require.
+std::string cuda_vulkan_device(const std::string& requested, int cuda_device);
 
 // Runs plan.steps steps, visualizing step 0 and every plan.every-th; adds the DEM's GPU time
 // (steps enqueued until the stream drained) to `simulation_ms`.

@@ -148,9 +148,9 @@ dem::DemConfig fluidized_bed(uint64_t particles) {
   return bed;
 }
 
-bool wants_cuda(const DemoFlags& f, bool cuda_machine, int ranks) {
-  // The default is a run that works: the CUDA DEM has one rank and no snapshot to render from.
-  if (f.backend.empty()) return cuda_machine && ranks == 1 && !f.async;
+bool wants_cuda(const DemoFlags& f, bool cuda_machine) {
+  // The default is a run that works: the CUDA DEM has no snapshot to render from.
+  if (f.backend.empty()) return cuda_machine && !f.async;
   VKI_REQUIRE(f.backend == "cpu" || f.backend == "cuda", UsageError,
               "--backend " << f.backend << ": must be one of cpu|cuda");
   return f.backend == "cuda";
@@ -158,7 +158,7 @@ bool wants_cuda(const DemoFlags& f, bool cuda_machine, int ranks) {
 
 DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
   DemoPlan plan;
-  plan.cuda = wants_cuda(f, machine.cuda, machine.ranks);
+  plan.cuda = wants_cuda(f, machine.cuda);
   if (plan.cuda) {
 #ifndef VKINSITU_HAVE_CUDA
     throw UsageError(
@@ -166,9 +166,6 @@ DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
 #endif
     VKI_REQUIRE(machine.cuda, UsageError,
                 "--backend cuda: not available (no CUDA device found); use cpu");
-    VKI_REQUIRE(machine.ranks == 1, UsageError,
-                "--backend cuda runs on one rank (the CUDA DEM has no halo exchange); got "
-                    << machine.ranks << " ranks: use --backend cpu under mpirun");
     VKI_REQUIRE(!f.async, UsageError,
                 "--async with --backend cuda: not supported (the DEM writes the zero-copy "
                 "buffers the frame renders from); drop --async, the GPU overlaps nothing here");

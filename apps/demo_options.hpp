@@ -40,9 +40,9 @@ struct DemoMachine {
   bool cuda = false;  // a CUDA build with a CUDA device: --backend cuda and --pipeline ggg work
 };
 
-// The backend --backend names, or the default: cuda on a CUDA machine when the run has one rank
-// and no --async (what the CUDA DEM supports), otherwise cpu.
-bool wants_cuda(const DemoFlags& flags, bool cuda_machine, int ranks);
+// The backend --backend names, or the default: cuda on a CUDA machine without --async (the CUDA
+// DEM has no snapshot to render from), otherwise cpu.
+bool wants_cuda(const DemoFlags& flags, bool cuda_machine);
 
 // Throws UsageError naming the flag for every bad value, before anything is written or run.
 DemoPlan make_demo_plan(const DemoFlags& flags, const DemoMachine& machine);

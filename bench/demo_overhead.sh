@@ -5,8 +5,8 @@
 # Environment: STEPS (default 200), PARTICLES (default: the demo's for the device), LAUNCH (e.g.
 # "mpirun -np 4" to run distributed), SIZES, EVERY, MODES to narrow the sweep, RUNS_JSONL (a file
 # each run's whole --json report is appended to: its stage totals). On a CUDA machine
-# pass --backend: its default is cuda for one synchronous rank but cpu with --async, so the two
-# modes would step different DEMs.
+# pass --backend: its default is cuda without --async but cpu with it, so the two modes would
+# step different DEMs.
 set -euo pipefail
 bin=${1:-build/apps/vkinsitu}
 shift || true

@@ -154,14 +154,13 @@ if [[ $stages == *" demo "* ]]; then
   PARTICLES=6000000 MODES=sync STEPS=100 RUNS_JSONL="$out/demo_runs.jsonl" \
     bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda |
     tee "$out/demo_overhead.md"
-  # DEMO_RANKS=P: P ranks sharing the GPU, pipeline ggg. The CUDA DEM runs on one rank only (no
-  # halo exchange), so these ranks step the CPU DEM: the visualization's ms per frame is what
-  # this row measures; its overhead is against a much slower simulation.
+  # DEMO_RANKS=P: P ranks sharing the GPU, each stepping its slab with the CUDA DEM (halos and
+  # migrants through the host) and compositing with DEMO_RANKS_PIPELINE (default ggg).
   if [ -n "${DEMO_RANKS:-}" ]; then
-    PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-20} EVERY=10 \
+    PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-100} EVERY=10 \
       LAUNCH="mpirun --oversubscribe -np $DEMO_RANKS" RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
-      bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cpu --pipeline ggg |
-      tee "$out/demo_overhead_ranks.md"
+      bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda \
+      --pipeline "${DEMO_RANKS_PIPELINE:-ggg}" | tee "$out/demo_overhead_ranks.md"
   fi
   if [ "${SYNC_WRITE:-1}" != 0 ]; then
     PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh \

@@ -130,6 +130,13 @@ vki_status vki_allocate_particles(vki_context* context, uint64_t count, vki_type
   });
 }
 
+vki_status vki_set_particle_count(vki_context* context, uint64_t count) {
+  return guarded([&] {
+    std::lock_guard lock(Registry::instance().mutex());
+    local_target(context, "vki_set_particle_count").set_particle_count(count);
+  });
+}
+
 vki_status vki_visualize(vki_context* context, int64_t step, vki_frame_stats* stats) {
   const auto start = std::chrono::steady_clock::now();
   return guarded([&] {

@@ -125,6 +125,7 @@ Session::~Session() = default;
 void Session::attach(const vki_particle_arrays* arrays) {
   buffers_.reset();
   arrays_.reset();
+  allocated_ = 0;
   try {
     if (!arrays) throw ApiError(VKI_ERROR_INVALID_ARGUMENT, "arrays is NULL");
     check_arrays(*arrays);
@@ -161,6 +162,7 @@ vki_particle_buffers Session::allocate(uint64_t count, int type, int layout, int
   buffers_.reset();
   arrays_.reset();
   cuda_.reset();
+  allocated_ = 0;
   try {
     check_allocation(count, type, layout, memory);
     if (memory == VKI_MEMORY_CUDA) {
@@ -177,6 +179,7 @@ vki_particle_buffers Session::allocate(uint64_t count, int type, int layout, int
       arrays_->count = count;
       arrays_->memory = VKI_MEMORY_CUDA;
       attach_error_.clear();
+      allocated_ = count;
       return cuda_->pointers();
 #endif
     }
@@ -189,7 +192,21 @@ vki_particle_buffers Session::allocate(uint64_t count, int type, int layout, int
   }
   arrays_ = buffers_->arrays();
   attach_error_.clear();
+  allocated_ = count;
   return buffers_->pointers();
+}
+
+void Session::set_particle_count(uint64_t count) {
+  if (allocated_ == 0 || !arrays_)
+    throw ApiError(VKI_ERROR_INVALID_STATE,
+                   "vki_set_particle_count: no allocated particles (it sets how many of "
+                   "vki_allocate_particles' buffers are read; attached arrays carry their own "
+                   "count)");
+  if (count > allocated_)
+    throw ApiError(VKI_ERROR_INVALID_ARGUMENT, "vki_set_particle_count: " + std::to_string(count) +
+                                                   " particles, but the buffers hold " +
+                                                   std::to_string(allocated_));
+  arrays_->count = count;
 }
 
 void Session::visualize(int64_t step, const ApiError* call_error, vki_frame_stats& stats) {

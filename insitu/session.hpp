@@ -35,6 +35,8 @@ class Session {
   // on every rank instead of rendering stale data.
   void attach(const vki_particle_arrays* arrays);
   vki_particle_buffers allocate(uint64_t count, int type, int layout, int memory, bool with_scalar);
+  // How many of the allocated particles visualize reads (vki_set_particle_count).
+  void set_particle_count(uint64_t count);
 
   // Collective. `call_error` as for the constructor (a bad handle on this rank, found while
   // another rank's call is valid). Throws ApiError; fills `stats` when it returns.
@@ -66,6 +68,7 @@ class Session {
   std::unique_ptr<composite::Transport> gpu_transport_;
   std::unique_ptr<ParticleBuffers> buffers_;
   std::optional<vki_particle_arrays> arrays_;  // what visualize reads
+  uint64_t allocated_ = 0;                     // particles allocate() made room for; 0: attached
   // Particles in CUDA memory: allocated there (zero copy) or gathered from arrays_ (copy-in).
   // shared_ptr: the type is complete only in CUDA builds.
   std::shared_ptr<CudaParticles> cuda_;

@@ -175,6 +175,13 @@ VKI_API vki_status vki_allocate_particles(vki_context* context, uint64_t count, 
                                           vki_layout layout, vki_memory memory, int with_scalar,
                                           vki_particle_buffers* buffers);
 
+/* How many of the allocated particles (the first `count`; 0 .. the allocated count) the next
+ * vki_visualize calls read: for a rank whose particle count changes, as particles migrate
+ * between ranks, without a new allocation. An allocation starts with all of them. Local to the
+ * rank. VKI_ERROR_INVALID_STATE unless the particles came from vki_allocate_particles;
+ * VKI_ERROR_INVALID_ARGUMENT above the allocated count (the count stays as it was). */
+VKI_API vki_status vki_set_particle_count(vki_context* context, uint64_t count);
+
 typedef struct vki_frame_stats {
   int64_t step;
   int rendered; /* nonzero when this step produced a frame (step % every == 0) */

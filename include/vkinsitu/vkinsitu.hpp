@@ -63,6 +63,7 @@ class Context {
                                  &buffers));
     return buffers;
   }
+  void set_particle_count(uint64_t count) { check(vki_set_particle_count(handle_, count)); }
   vki_frame_stats visualize(int64_t step) {
     vki_frame_stats stats{};
     check(vki_visualize(handle_, step, &stats));

@@ -59,6 +59,7 @@ TEST(CApi, BadCallsWithoutAContext) {
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_visualize(nullptr, 0, nullptr));
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_finalize(nullptr));
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_attach_particles(nullptr, nullptr));
+  EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_set_particle_count(nullptr, 1));
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT,
                 vki_visualize(reinterpret_cast<vki_context*>(12345), 0, nullptr));
   EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_config_load(nullptr, &c));
@@ -209,6 +210,7 @@ TEST_F(Session, CallsOutOfOrderAndBadArguments) {
   ctx_ = nullptr;
   EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_visualize(finalized, 6, &stats));
   EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_attach_particles(finalized, &a));
+  EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_set_particle_count(finalized, 1));
   EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_finalize(finalized));
 }
 
@@ -231,6 +233,33 @@ TEST_F(Session, EveryNthStepAndAllocatedBuffers) {
   EXPECT_EQ(stats.particles_input, 3u);
   EXPECT_EQ(stats.particles_skipped, 1u);
   EXPECT_EQ(stats.particles_in_view, 2u);
+
+  // A rank whose particles migrate reads fewer (or none) of its buffers; never more.
+  ASSERT_EQ(vki_set_particle_count(ctx_, 2), VKI_OK) << vki_last_error();
+  ASSERT_EQ(vki_visualize(ctx_, 2, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.particles_input, 2u);
+  EXPECT_EQ(stats.particles_skipped, 0u) << "the NaN radius is the third particle's";
+  EXPECT_STATUS(VKI_ERROR_INVALID_ARGUMENT, vki_set_particle_count(ctx_, 4));
+  EXPECT_NE(std::string(vki_last_error()).find("hold 3"), std::string::npos) << vki_last_error();
+  ASSERT_EQ(vki_visualize(ctx_, 3, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.particles_input, 2u) << "a refused count leaves the count as it was";
+  ASSERT_EQ(vki_set_particle_count(ctx_, 0), VKI_OK) << vki_last_error();
+  ASSERT_EQ(vki_visualize(ctx_, 4, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.particles_input, 0u);
+  ASSERT_EQ(vki_set_particle_count(ctx_, 3), VKI_OK) << vki_last_error();
+  ASSERT_EQ(vki_visualize(ctx_, 5, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.particles_input, 3u);
+
+  // Attached arrays carry their own count.
+  std::vector<float> xyz = {0.f, 0.f, 0.f};
+  vki_particle_arrays a{};
+  a.count = 1;
+  a.xyz = {xyz.data(), VKI_FLOAT32, 0};
+  a.constant_radius = 0.3;
+  ASSERT_EQ(vki_attach_particles(ctx_, &a), VKI_OK) << vki_last_error();
+  EXPECT_STATUS(VKI_ERROR_INVALID_STATE, vki_set_particle_count(ctx_, 1));
+  EXPECT_NE(std::string(vki_last_error()).find("no allocated particles"), std::string::npos)
+      << vki_last_error();
 }
 
 TEST(CApiEvery, RendersOnlyEveryNthStep) {
