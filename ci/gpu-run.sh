@@ -6,8 +6,8 @@
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # quick (not in the default): what the open issues wait on, for a call of a few minutes: the
-# tests that have not yet run on a GPU (QUICK_TESTS), racecheck on the combine test, the demo
-# at K = 10 and the 100M rows of the newest variants.
+# tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
+# DEMO_RANKS (default 4) ranks sharing the GPU, and with ALT_BENCH its 100M rows.
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -38,19 +38,25 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
 fi
 if [[ $stages == *" quick "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|DemCuda|demo_|insitu_|Session|BackgroundWrite|CApi|InsituCuda|gpu_mpi|LaterReadback|Occlusion|EarlyDepth}
-  ctest --test-dir "$B" -j 8 --output-on-failure --timeout 120 -E '^insitu_install_out_of_tree$' \
+  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|demo_cuda|CApi}
+  ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"
-  TOOLS="racecheck racecheck-virtual-ranks" SANITIZED=test_cuda_combine GPU_CTEST=0 \
-    COMBINE_BENCH=0 OUT="$out" BUILD="$B" bash ci/gpu-suite.sh || status=1
+  # The CUDA DEM on one rank, then on P slabs (halos through the host) compositing with ggg.
   PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 RUNS_JSONL="$out/demo_runs.jsonl" \
     bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda | tee "$out/demo_overhead.md"
-  for args in "" "--occlusion-culling on" "--early-depth-test off"; do
-    # shellcheck disable=SC2086  # the arguments are split on purpose
-    "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 $args --repeat 4 |
-      tee -a "$out/bench.jsonl"
-  done
+  PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
+    LAUNCH="mpirun --oversubscribe -np ${DEMO_RANKS:-4}" bash bench/demo_overhead.sh \
+    "$B/apps/vkinsitu" --backend cuda --pipeline ggg | tee "$out/demo_overhead_ranks.md"
+  if [ -n "${ALT_BENCH:-}" ]; then
+    for round in 1 2; do
+      for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
+        tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
+        "$bench" --particles random:100000000 --size 4096x4096 --repeat 5 |
+          sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" | tee -a "$out/bench_alt.jsonl"
+      done
+    done
+  fi
 fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"

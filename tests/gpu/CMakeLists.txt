@@ -45,6 +45,13 @@ if(VKINSITU_CUDA)
   # transport byte-identical to one rank. Exit 77 (skipped) without a CUDA device.
   find_program(VKINSITU_GPU_MPIEXEC NAMES mpirun mpiexec)
   if(VKINSITU_MPI AND VKINSITU_GPU_MPIEXEC)
+    # The CUDA DEM demo on 3 ranks sharing the GPU: the frames of one rank, byte for byte.
+    add_test(NAME demo_cuda_mpi_np3
+             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_cuda.py $<TARGET_FILE:vkinsitu>
+                     ${VKINSITU_GPU_MPIEXEC})
+    set_tests_properties(demo_cuda_mpi_np3 PROPERTIES LABELS "gpu;mpi" TIMEOUT 600
+                         SKIP_RETURN_CODE 77 ENVIRONMENT
+                         "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
     add_test(NAME gpu_mpi_pipelines
              COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_gpu_mpi_pipelines.py
                      $<TARGET_FILE:vkinsitu> ${VKINSITU_GPU_MPIEXEC})
