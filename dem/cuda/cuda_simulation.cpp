@@ -91,12 +91,12 @@ struct CudaSimulation::Device {
                 "dem: the box holds " << cell_count << " cells, more than the cell index range ("
                                       << INT_MAX << "); use a smaller box or larger particles");
     cell_total = static_cast<uint32_t>(cell_count);
-    // Keys are cell << 32 | id. On one rank index order is id order (nothing reorders the
+    // Keys are cell << id_bits | id. On one rank index order is id order (nothing reorders the
     // particles), so a stable sort on the cell bits alone lists each cell by id; on several,
     // migration reorders them and the sort takes the id bits too.
-    const int id_bits = std::max(1, static_cast<int>(std::bit_width(id_count)));
-    begin_bit = ranks == 1 ? 32 : 32 - id_bits;
-    end_bit = 32 + std::max(1, static_cast<int>(std::bit_width(cell_total - 1u)));
+    id_bits = std::max(1, static_cast<int>(std::bit_width(id_count)));
+    begin_bit = ranks == 1 ? id_bits : 0;
+    end_bit = id_bits + std::max(1, static_cast<int>(std::bit_width(cell_total - 1u)));
     start_of_cell = DeviceArray<uint32_t>(cell_count + 1);
     cells.start = start_of_cell.data();
     fit_cell_list();
@@ -132,7 +132,7 @@ struct CudaSimulation::Device {
   StepParameters parameters;
   CellView cells;
   uint32_t cell_total = 0;
-  int begin_bit = 32, end_bit = 33;
+  int id_bits = 1, begin_bit = 1, end_bit = 2;
   DeviceState particles;
   SlabExchange exchange;
   DeviceArray<uint64_t> key, sorted_key;
@@ -168,11 +168,12 @@ void CudaSimulation::step() {
   const auto owned = static_cast<uint32_t>(count_);
   const auto total = static_cast<uint32_t>(count_ + ghosts_);
   const ParticleArrays a = d.particles.arrays();
-  kernels::compute_cell_keys(total, a.x, a.y, a.z, a.id, d.cells, d.key.data(), d.stream);
+  kernels::compute_cell_keys(total, a.x, a.y, a.z, a.id, d.cells, d.id_bits, d.key.data(),
+                             d.stream);
   kernels::sort_by_cell(d.scratch.data(), d.scratch.bytes(), d.key.data(), d.sorted_key.data(),
                         d.order.data(), d.entries.data(), total, d.begin_bit, d.end_bit, d.stream);
-  kernels::find_cell_starts(d.sorted_key.data(), total, d.cell_total, d.start_of_cell.data(),
-                            d.stream);
+  kernels::find_cell_starts(d.sorted_key.data(), d.id_bits, total, d.cell_total,
+                            d.start_of_cell.data(), d.stream);
   StepParameters p = d.parameters;
   p.time = time_;
   kernels::compute_forces(owned, p, a, d.cells, d.stream);
@@ -204,6 +205,22 @@ void CudaSimulation::write_render_particles(float* xyzr, float* speed,
 }
 
 uint64_t CudaSimulation::global_count() { return domain_.sum(uint64_t{count_}); }
+
+std::size_t CudaSimulation::cell_entries_out_of_id_order() const {
+  const Device& d = *device_;
+  const std::size_t total = count_ + ghosts_;
+  std::vector<uint32_t> start, entries, id;
+  d.start_of_cell.download(start, d.stream);
+  d.entries.download(entries, total, d.stream);
+  d.particles.id.download(id, total, d.stream);
+  synchronize();
+  std::size_t out_of_order = 0;
+  for (std::size_t c = 0; c + 1 < start.size(); ++c) {
+    for (uint32_t e = start[c] + 1; e < start[c + 1]; ++e)
+      out_of_order += id[entries[e - 1]] > id[entries[e]];
+  }
+  return out_of_order;
+}
 
 ParticleState CudaSimulation::download() const {
   const Device& d = *device_;

@@ -62,6 +62,10 @@ class CudaSimulation {
   void write_render_particles(float* xyzr, float* speed, const std::array<double, 3>& origin,
                               CUstream_st* stream);
 
+  // For tests: how many cell-list entries follow a larger id in their cell, as the last step
+  // built the list (0 when each cell lists its particles by id, as on the CPU). Waits.
+  std::size_t cell_entries_out_of_id_order() const;
+
   // The whole state, owned particles then the last step's ghosts, copied to the host (waits
   // for the steps enqueued so far); for tests.
   ParticleState download() const;

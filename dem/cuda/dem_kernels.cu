@@ -17,22 +17,22 @@ __device__ uint32_t thread_index() { return blockIdx.x * blockDim.x + threadIdx.
 void check_launch() { VKI_CUDA_CHECK(cudaGetLastError()); }
 
 __global__ void cells_kernel(uint32_t count, const double* x, const double* y, const double* z,
-                             const uint32_t* id, CellView cells, uint64_t* key) {
+                             const uint32_t* id, CellView cells, int id_bits, uint64_t* key) {
   const uint32_t i = thread_index();
   if (i >= count) return;
   const auto cell = static_cast<uint64_t>(cell_of_position(cells, x[i], y[i], z[i]));
-  key[i] = cell << 32 | id[i];
+  key[i] = cell << id_bits | id[i];
 }
 
 // Binary search: the first sorted entry whose cell is not below c.
-__global__ void starts_kernel(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
-                              uint32_t* start) {
+__global__ void starts_kernel(const uint64_t* sorted_key, int id_bits, uint32_t count,
+                              uint32_t cell_count, uint32_t* start) {
   const uint32_t c = thread_index();
   if (c > cell_count) return;
   uint32_t lo = 0, hi = count;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (sorted_key[mid] >> 32 < c) {
+    if (sorted_key[mid] >> id_bits < c) {
       lo = mid + 1;
     } else {
       hi = mid;
@@ -65,10 +65,11 @@ __global__ void render_kernel(uint32_t count, ParticleArrays a, double ox, doubl
 }  // namespace
 
 void compute_cell_keys(uint32_t count, const double* x, const double* y, const double* z,
-                       const uint32_t* id, const CellView& cells, uint64_t* key,
+                       const uint32_t* id, const CellView& cells, int id_bits, uint64_t* key,
                        cudaStream_t stream) {
   if (count == 0) return;
-  cells_kernel<<<blocks_for(count, kBlock), kBlock, 0, stream>>>(count, x, y, z, id, cells, key);
+  cells_kernel<<<blocks_for(count, kBlock), kBlock, 0, stream>>>(count, x, y, z, id, cells, id_bits,
+                                                                 key);
   check_launch();
 }
 
@@ -88,10 +89,10 @@ void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint64_t* key,
                                                  entries, count, begin_bit, end_bit, stream));
 }
 
-void find_cell_starts(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
+void find_cell_starts(const uint64_t* sorted_key, int id_bits, uint32_t count, uint32_t cell_count,
                       uint32_t* start, cudaStream_t stream) {
-  starts_kernel<<<blocks_for(cell_count + 1, kBlock), kBlock, 0, stream>>>(sorted_key, count,
-                                                                           cell_count, start);
+  starts_kernel<<<blocks_for(cell_count + 1, kBlock), kBlock, 0, stream>>>(
+      sorted_key, id_bits, count, cell_count, start);
   check_launch();
 }
 

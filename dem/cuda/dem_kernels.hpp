@@ -14,9 +14,10 @@
 
 namespace vki::dem::kernels {
 
-// key[i] = (window cell of particle i, as CellList::build() computes it) << 32 | id[i].
+// key[i] = (window cell of particle i, as CellList::build() computes it) << id_bits | id[i];
+// every id must be below 2^id_bits.
 void compute_cell_keys(uint32_t count, const double* x, const double* y, const double* z,
-                       const uint32_t* id, const CellView& cells, uint64_t* key,
+                       const uint32_t* id, const CellView& cells, int id_bits, uint64_t* key,
                        cudaStream_t stream);
 
 // Scratch bytes sort_by_cell() needs for `count` particles and key bits [begin_bit, end_bit).
@@ -28,7 +29,7 @@ void sort_by_cell(void* scratch, std::size_t scratch_bytes, const uint64_t* key,
                   uint64_t* sorted_key, const uint32_t* order, uint32_t* entries, uint32_t count,
                   int begin_bit, int end_bit, cudaStream_t stream);
 // start[c] = the first entry of cell c, for c in [0, cell_count]; start[cell_count] = count.
-void find_cell_starts(const uint64_t* sorted_key, uint32_t count, uint32_t cell_count,
+void find_cell_starts(const uint64_t* sorted_key, int id_bits, uint32_t count, uint32_t cell_count,
                       uint32_t* start, cudaStream_t stream);
 
 // particle_force() for particles [0, count): forces, torques and spring history.

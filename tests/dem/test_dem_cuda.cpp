@@ -76,6 +76,7 @@ Difference run_both(const DemConfig& c, const std::vector<InitialParticle>& part
   CudaSimulation gpu(c, domain, particles);
   cpu.advance(steps);
   gpu.advance(steps);
+  EXPECT_EQ(gpu.cell_entries_out_of_id_order(), 0u);
   const ParticleState g = gpu.download();
   EXPECT_EQ(g.local_count, cpu.local_count());
   EXPECT_EQ(g.id, std::vector<uint32_t>(cpu.state().id.begin(),

@@ -20,10 +20,13 @@ SKIP = 77
 
 
 def run_demo(launcher, vkinsitu, out):
-    """The demo's exit status and output; frames in `out`."""
+    """The demo's exit status and output (status None: it ran out of time); frames in `out`."""
     args = launcher + [vkinsitu, "demo", "--backend", "cuda", "--particles", "20000", "--steps",
                        "200", "--every", "50", "--size", "256x256", "--no-video", "--out", out]
-    return subprocess.run(args, capture_output=True, text=True, timeout=280)
+    try:
+        return subprocess.run(args, capture_output=True, text=True, timeout=280)
+    except subprocess.TimeoutExpired as e:
+        return subprocess.CompletedProcess(args, None, e.stdout or "", e.stderr or "")
 
 
 def check_frames(out):
@@ -56,6 +59,9 @@ def main():
             if r.returncode != 0 and "--backend cuda: not available" in r.stderr:
                 print("[  SKIPPED ] " + r.stderr.strip())
                 return SKIP
+            if r.returncode is None:
+                print("%s: the demo ran past 280 s" % name)
+                return 1
             if r.returncode != 0:
                 print("%s: demo failed (exit %d)\nstdout:\n%s\nstderr:\n%s" % (
                     name, r.returncode, r.stdout, r.stderr))
