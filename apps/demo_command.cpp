@@ -56,31 +56,51 @@ void make_out_dir(DemoRanks& ranks, const std::string& dir) {
 // Folds every rank's measurements into the slowest rank's.
 void take_maximum(DemoRanks& ranks, DemoReport& r) {
   VisTotals& v = r.vis;
-  std::vector<double> values = {r.wall_ms,       r.simulation_ms,  v.snapshot_ms,
-                                v.prepare_ms,    v.render_ms,      v.composite_ms,
-                                v.write_ms,      v.visualize_ms,   v.waited_ms,
-                                v.bytes_sent,    v.bytes_received, v.validation_messages,
+  std::vector<double> values = {r.wall_ms,
+                                r.simulation_ms,
+                                r.exchange_ms,
+                                v.snapshot_ms,
+                                v.prepare_ms,
+                                v.render_ms,
+                                v.composite_ms,
+                                v.write_ms,
+                                v.visualize_ms,
+                                v.waited_ms,
+                                v.bytes_sent,
+                                v.bytes_received,
+                                v.validation_messages,
                                 v.first_frame_ms};
   ranks.max(values);
-  double* fields[] = {&r.wall_ms,       &r.simulation_ms, &v.snapshot_ms,    &v.prepare_ms,
-                      &v.render_ms,     &v.composite_ms,  &v.write_ms,       &v.visualize_ms,
-                      &v.waited_ms,     &v.bytes_sent,    &v.bytes_received, &v.validation_messages,
+  double* fields[] = {&r.wall_ms,
+                      &r.simulation_ms,
+                      &r.exchange_ms,
+                      &v.snapshot_ms,
+                      &v.prepare_ms,
+                      &v.render_ms,
+                      &v.composite_ms,
+                      &v.write_ms,
+                      &v.visualize_ms,
+                      &v.waited_ms,
+                      &v.bytes_sent,
+                      &v.bytes_received,
+                      &v.validation_messages,
                       &v.first_frame_ms};
   for (size_t i = 0; i < values.size(); ++i) *fields[i] = values[i];
 }
 
 // The DEM on the CPU (every rank its slab), handing its arrays to the API at visualized steps.
 void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visualizer,
-                 DemoProgress& progress, double& simulation_ms) {
+                 DemoProgress& progress, DemoReport& report) {
   dem::Simulation simulation(plan.dem, ranks.domain(), plan.threads);
   visualizer.visualize(simulation, 0);
   for (uint64_t step = 1; step <= plan.steps; ++step) {
     const Clock::time_point step_start = Clock::now();
     simulation.step();
-    simulation_ms += ms_since(step_start);
+    report.simulation_ms += ms_since(step_start);
     if (step % plan.every == 0) visualizer.visualize(simulation, static_cast<int64_t>(step));
     progress.update(step, step / plan.every + 1);
   }
+  report.exchange_ms = simulation.exchange_ms();
 }
 
 int run_demo(const DemoFlags& flags) {
@@ -116,10 +136,10 @@ int run_demo(const DemoFlags& flags) {
     const Clock::time_point start = Clock::now();
 #ifdef VKINSITU_HAVE_CUDA
     if (plan.cuda)
-      run_cuda_bed(plan, ranks->domain(), context, visualizer, progress, report.simulation_ms);
+      run_cuda_bed(plan, ranks->domain(), context, visualizer, progress, report);
     else
 #endif
-      run_cpu_bed(plan, *ranks, visualizer, progress, report.simulation_ms);
+      run_cpu_bed(plan, *ranks, visualizer, progress, report);
     visualizer.finish();
     context.finalize();  // collective; the last frame's file is complete once it returns
     report.wall_ms = ms_since(start);

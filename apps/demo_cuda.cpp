@@ -16,7 +16,7 @@ std::string cuda_vulkan_device(const std::string& requested, int cuda_device) {
 }
 
 void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
-                  DemoVisualizer& visualizer, DemoProgress& progress, double& simulation_ms) {
+                  DemoVisualizer& visualizer, DemoProgress& progress, DemoReport& report) {
   dem::CudaSimulation simulation(plan.dem, domain);
   // On several ranks particles migrate: the buffers have room for half as many again as the
   // rank starts with, the frame says how many it holds, and a rank that outgrows them
@@ -48,11 +48,12 @@ void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& 
     const Clock::time_point start = Clock::now();
     simulation.advance(next - step);
     simulation.synchronize();  // the DEM's time, not the next frame's
-    simulation_ms += ms_since(start);
+    report.simulation_ms += ms_since(start);
     step = next;
     if (step % plan.every == 0) frame(step);
     progress.update(step, step / plan.every + 1);
   }
+  report.exchange_ms = simulation.exchange_ms();
 }
 
 }  // namespace vki::apps

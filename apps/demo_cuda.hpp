@@ -10,6 +10,7 @@
 
 #include "apps/demo_options.hpp"
 #include "apps/demo_progress.hpp"
+#include "apps/demo_report.hpp"
 #include "apps/demo_visualizer.hpp"
 #include "dem/domain.hpp"
 #include "vkinsitu/vkinsitu.hpp"
@@ -23,8 +24,9 @@ bool cuda_machine();
 std::string cuda_vulkan_device(const std::string& requested, int cuda_device);
 
 // Runs plan.steps steps, visualizing step 0 and every plan.every-th; adds the DEM's GPU time
-// (steps enqueued until the stream drained) to `simulation_ms`.
+// (steps enqueued until the stream drained) to report.simulation_ms, its slab exchange's to
+// report.exchange_ms.
 void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
-                  DemoVisualizer& visualizer, DemoProgress& progress, double& simulation_ms);
+                  DemoVisualizer& visualizer, DemoProgress& progress, DemoReport& report);
 
 }  // namespace vki::apps

@@ -43,6 +43,7 @@ void print_demo_table(const DemoReport& r) {
     std::printf("  %-34s %12.3f %12s %8.1f%%\n", name, ms / 1000, each, 100 * share(ms, r.wall_ms));
   };
   row("simulation (DEM steps)", r.simulation_ms, false);
+  if (r.ranks > 1) row("  slab exchange (migrants, halos)", r.exchange_ms, false);
   row("visualization, main thread", visible_vis_ms(r), true);
   row("  first frame (setup included)", v.first_frame_ms, false);
   row("  snapshot (speeds, copies)", v.snapshot_ms, true);
@@ -89,6 +90,7 @@ nlohmann::json demo_json(const DemoReport& r) {
       {"ms",
        {{"wall", r.wall_ms},
         {"simulation", r.simulation_ms},
+        {"exchange", r.exchange_ms},
         {"visualization", visible_vis_ms(r)},
         {"snapshot", v.snapshot_ms},
         {"waited", v.waited_ms},

@@ -15,6 +15,7 @@ struct DemoReport {
   int ranks = 1;
   double wall_ms = 0;        // the stepping loop with its frames, start to finish
   double simulation_ms = 0;  // the main thread in dem::Simulation::step
+  double exchange_ms = 0;    // of which migration and halo exchange between the ranks' slabs
   VisTotals vis;
   std::string video;  // where the MP4 went, or why there is none
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "dem/halo.hpp"
+#include "util/clock.hpp"
 #include "util/error.hpp"
 
 namespace vki::dem {
@@ -81,8 +82,10 @@ StepParameters Simulation::step_parameters() const {
 }
 
 void Simulation::step() {
+  const Clock::time_point exchange_start = Clock::now();
   migrated_ += migrate(state_, slab_, domain_);
   exchange_halo(state_, slab_, derived_.cell_size, domain_);
+  exchange_ms_ += ms_since(exchange_start);
   cells_.build(state_);
   backend_.compute_forces(step_parameters(), state_, cells_);
   backend_.integrate(config_.density, derived_.dt, state_);

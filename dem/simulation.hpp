@@ -43,6 +43,8 @@ class Simulation {
   const ParticleState& state() const { return state_; }
   // Particles this rank handed to a neighbour so far.
   uint64_t migrated_count() const { return migrated_; }
+  // Wall time of this rank's migrations and halo exchanges so far, ms.
+  double exchange_ms() const { return exchange_ms_; }
 
   uint64_t global_count();  // collective
   double kinetic_energy();  // translational + rotational, all ranks; collective
@@ -58,7 +60,7 @@ class Simulation {
   CpuBackend backend_;
   CellList cells_;
   ParticleState state_;
-  double time_ = 0.0;
+  double time_ = 0.0, exchange_ms_ = 0.0;
   uint64_t steps_ = 0, migrated_ = 0;
 };
 

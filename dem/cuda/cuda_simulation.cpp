@@ -13,6 +13,7 @@
 #include "dem/cuda/device_state.hpp"
 #include "dem/cuda/slab_exchange.hpp"
 #include "dem/simulation.hpp"
+#include "util/clock.hpp"
 #include "util/error.hpp"
 
 namespace vki::dem {
@@ -162,8 +163,11 @@ std::size_t CudaSimulation::device_bytes() const { return device_->bytes(); }
 void CudaSimulation::step() {
   Device& d = *device_;
   if (domain_.size() > 1) {
+    synchronize();  // the exchange waits for the last step anyway; its time starts after
+    const Clock::time_point exchange_start = Clock::now();
     migrated_ += d.exchange.run(d.particles, count_, ghosts_, domain_, d.stream);
     d.fit_cell_list();
+    exchange_ms_ += ms_since(exchange_start);
   }
   const auto owned = static_cast<uint32_t>(count_);
   const auto total = static_cast<uint32_t>(count_ + ghosts_);

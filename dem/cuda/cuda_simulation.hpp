@@ -49,6 +49,9 @@ class CudaSimulation {
   std::size_t local_count() const { return count_; }  // owned by this rank
   // Particles this rank handed to a neighbour so far.
   uint64_t migrated_count() const { return migrated_; }
+  // Wall time of this rank's migrations and halo exchanges so far, ms (0 on one rank): from the
+  // step's stream drained to the arrivals and ghosts enqueued.
+  double exchange_ms() const { return exchange_ms_; }
   uint64_t global_count();  // collective
   // The stream every step is enqueued on; synchronize() waits for it.
   CUstream_st* stream() const;
@@ -77,7 +80,7 @@ class CudaSimulation {
   DerivedParameters derived_;
   Domain& domain_;
   std::size_t count_ = 0, ghosts_ = 0;
-  double time_ = 0.0;
+  double time_ = 0.0, exchange_ms_ = 0.0;
   uint64_t steps_ = 0, migrated_ = 0;
   std::unique_ptr<Device> device_;
 };
