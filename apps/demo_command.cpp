@@ -113,9 +113,10 @@ int run_demo(const DemoFlags& flags) {
 #ifdef VKINSITU_HAVE_CUDA
   // The CUDA DEM and the GGG combine use the CUDA device current on this thread: one per rank,
   // by local rank; the zero-copy buffers need Vulkan to render on that same GPU.
-  if (machine.cuda && (wants_cuda(f, true) || f.pipeline == "ggg")) {
+  const bool cuda_dem = machine.cuda && wants_cuda(f, true);
+  if (cuda_dem || (machine.cuda && f.pipeline == "ggg")) {
     const int cuda_device = cuda::bind_local_rank_device();
-    if (wants_cuda(f, true)) f.device = cuda_vulkan_device(f.device, cuda_device);
+    if (cuda_dem) f.device = cuda_vulkan_device(f.device, cuda_device);
   }
 #endif
   const vk::DeviceInfo device = resolve_device(f.device);

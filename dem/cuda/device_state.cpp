@@ -5,55 +5,85 @@
 #include <utility>
 
 namespace vki::dem {
+namespace {
+
+// Which particles an array holds values of: every particle (owned and ghosts), the owned ones
+// (forces), or the owned ones' kMaxContacts contact slots (spring history).
+enum class Span { kAll, kOwned, kHistory };
+
+template <typename T>
+struct Field {
+  DeviceArray<T> DeviceState::*device;
+  std::vector<T> ParticleState::*host;
+  Span span;
+};
+
+constexpr Field<double> kDoubleFields[] = {
+    {&DeviceState::x, &ParticleState::x, Span::kAll},
+    {&DeviceState::y, &ParticleState::y, Span::kAll},
+    {&DeviceState::z, &ParticleState::z, Span::kAll},
+    {&DeviceState::vx, &ParticleState::vx, Span::kAll},
+    {&DeviceState::vy, &ParticleState::vy, Span::kAll},
+    {&DeviceState::vz, &ParticleState::vz, Span::kAll},
+    {&DeviceState::wx, &ParticleState::wx, Span::kAll},
+    {&DeviceState::wy, &ParticleState::wy, Span::kAll},
+    {&DeviceState::wz, &ParticleState::wz, Span::kAll},
+    {&DeviceState::radius, &ParticleState::radius, Span::kAll},
+    {&DeviceState::fx, &ParticleState::fx, Span::kOwned},
+    {&DeviceState::fy, &ParticleState::fy, Span::kOwned},
+    {&DeviceState::fz, &ParticleState::fz, Span::kOwned},
+    {&DeviceState::tx, &ParticleState::tx, Span::kOwned},
+    {&DeviceState::ty, &ParticleState::ty, Span::kOwned},
+    {&DeviceState::tz, &ParticleState::tz, Span::kOwned},
+    {&DeviceState::spring_x, &ParticleState::spring_x, Span::kHistory},
+    {&DeviceState::spring_y, &ParticleState::spring_y, Span::kHistory},
+    {&DeviceState::spring_z, &ParticleState::spring_z, Span::kHistory},
+};
+constexpr Field<uint32_t> kIdFields[] = {
+    {&DeviceState::id, &ParticleState::id, Span::kAll},
+    {&DeviceState::partner, &ParticleState::contact_partner, Span::kHistory},
+};
+
+// Every array of the state, as visit(field).
+template <typename Visit>
+void for_each_field(Visit&& visit) {
+  for (const auto& field : kDoubleFields) visit(field);
+  for (const auto& field : kIdFields) visit(field);
+}
+
+// Values an array of `span` holds for `count` particles of which `owned` are owned.
+std::size_t values_of(Span span, std::size_t count, std::size_t owned) {
+  return span == Span::kAll ? count : span == Span::kOwned ? owned : owned * kMaxContacts;
+}
+
+}  // namespace
 
 DeviceState::DeviceState(const ParticleState& start, std::size_t capacity, cudaStream_t stream) {
   const std::size_t owned = start.local_count;
   capacity = std::max(capacity, owned);
-  const auto upload = [&](auto& device, const auto& host, std::size_t stride) {
-    using Value = typename std::decay_t<decltype(host)>::value_type;
-    device = DeviceArray<Value>(capacity * stride);
-    const std::size_t values = owned * stride;
-    if (values > 0) {
-      VKI_CUDA_CHECK(cudaMemcpyAsync(device.data(), host.data(), values * sizeof(Value),
+  for_each_field([&](const auto& field) {
+    auto& device = this->*field.device;
+    const auto& host = start.*field.host;
+    device = std::decay_t<decltype(device)>(values_of(field.span, capacity, capacity));
+    if (field.span == Span::kOwned) {  // the forces of a step not yet computed
+      if (device.bytes() > 0)
+        VKI_CUDA_CHECK(cudaMemsetAsync(device.data(), 0, device.bytes(), stream));
+    } else if (const std::size_t values = values_of(field.span, owned, owned); values > 0) {
+      VKI_CUDA_CHECK(cudaMemcpyAsync(device.data(), host.data(), values * sizeof(host[0]),
                                      cudaMemcpyHostToDevice, stream));
     }
-  };
-  for (auto [device, host] : {std::pair{&x, &start.x},
-                              {&y, &start.y},
-                              {&z, &start.z},
-                              {&vx, &start.vx},
-                              {&vy, &start.vy},
-                              {&vz, &start.vz},
-                              {&wx, &start.wx},
-                              {&wy, &start.wy},
-                              {&wz, &start.wz},
-                              {&radius, &start.radius}}) {
-    upload(*device, *host, 1);
-  }
-  for (auto [device, host] : {std::pair{&spring_x, &start.spring_x},
-                              {&spring_y, &start.spring_y},
-                              {&spring_z, &start.spring_z}}) {
-    upload(*device, *host, kMaxContacts);
-  }
-  upload(id, start.id, 1);
-  upload(partner, start.contact_partner, kMaxContacts);
-  for (auto* force : {&fx, &fy, &fz, &tx, &ty, &tz}) {
-    *force = DeviceArray<double>(capacity);
-    VKI_CUDA_CHECK(cudaMemsetAsync(force->data(), 0, force->bytes(), stream));
-  }
+  });
   VKI_CUDA_CHECK(cudaStreamSynchronize(stream));  // the host vectors may go now
 }
 
 void DeviceState::reserve(std::size_t count, std::size_t owned, cudaStream_t stream) {
   if (count <= capacity()) return;
   const std::size_t room = count + count / 2;
-  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &radius}) a->grow(room, owned, stream);
-  for (auto* a : {&fx, &fy, &fz, &tx, &ty, &tz}) a->grow(room, 0, stream);  // recomputed
-  for (auto* a : {&spring_x, &spring_y, &spring_z}) {
-    a->grow(room * kMaxContacts, owned * kMaxContacts, stream);
-  }
-  id.grow(room, owned, stream);
-  partner.grow(room * kMaxContacts, owned * kMaxContacts, stream);
+  for_each_field([&](const auto& field) {
+    // Forces are recomputed by the next step: nothing of them is kept.
+    const std::size_t keep = field.span == Span::kOwned ? 0 : values_of(field.span, owned, owned);
+    (this->*field.device).grow(values_of(field.span, room, room), keep, stream);
+  });
 }
 
 ParticleArrays DeviceState::arrays() const {
@@ -69,42 +99,17 @@ kernels::MutableParticles DeviceState::mutable_particles() const {
 }
 
 std::size_t DeviceState::bytes() const {
-  std::size_t total = id.bytes() + partner.bytes();
-  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &radius, &fx, &fy, &fz, &tx, &ty,
-                        &tz, &spring_x, &spring_y, &spring_z})
-    total += a->bytes();
+  std::size_t total = 0;
+  for_each_field([&](const auto& field) { total += (this->*field.device).bytes(); });
   return total;
 }
 
 ParticleState DeviceState::download(std::size_t count, std::size_t owned,
                                     cudaStream_t stream) const {
   ParticleState s;
-  for (auto [device, host] : {std::pair{&x, &s.x},
-                              {&y, &s.y},
-                              {&z, &s.z},
-                              {&vx, &s.vx},
-                              {&vy, &s.vy},
-                              {&vz, &s.vz},
-                              {&wx, &s.wx},
-                              {&wy, &s.wy},
-                              {&wz, &s.wz},
-                              {&radius, &s.radius}}) {
-    device->download(*host, count, stream);
-  }
-  for (auto [device, host] : {std::pair{&fx, &s.fx},
-                              {&fy, &s.fy},
-                              {&fz, &s.fz},
-                              {&tx, &s.tx},
-                              {&ty, &s.ty},
-                              {&tz, &s.tz}}) {
-    device->download(*host, owned, stream);
-  }
-  for (auto [device, host] :
-       {std::pair{&spring_x, &s.spring_x}, {&spring_y, &s.spring_y}, {&spring_z, &s.spring_z}}) {
-    device->download(*host, owned * kMaxContacts, stream);
-  }
-  id.download(s.id, count, stream);
-  partner.download(s.contact_partner, owned * kMaxContacts, stream);
+  for_each_field([&](const auto& field) {
+    (this->*field.device).download(s.*field.host, values_of(field.span, count, owned), stream);
+  });
   VKI_CUDA_CHECK(cudaStreamSynchronize(stream));
   s.local_count = owned;
   return s;

@@ -55,8 +55,13 @@ ParticleState SlabExchange::download_edge(const DeviceState& particles, std::siz
   if (records_.size() < edge * kGhost) records_ = DeviceArray<double>(edge * kGhost * 3 / 2);
   kernels::pack_ghosts(static_cast<uint32_t>(edge), selected_.data(), particles.arrays(),
                        records_.data(), stream);
-  copy_to_host(edge_index_, selected_, edge, stream);
-  copy_to_host(host_records_, records_, edge * kGhost, stream);
+  edge_index_.clear();
+  host_records_.clear();
+  if (edge > 0) {  // both downloads behind one wait
+    selected_.download(edge_index_, edge, stream);
+    records_.download(host_records_, edge * kGhost, stream);
+  }
+  VKI_CUDA_CHECK(cudaStreamSynchronize(stream));
 
   // Every edge particle as owned, without history: only the leaving ones need theirs.
   ParticleState state;
