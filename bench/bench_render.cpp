@@ -4,7 +4,7 @@
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
-//                [--occlusion-culling auto|on|off]
+//                [--occlusion-culling auto|on|off] [--occlusion-survivors auto|workgroup|list]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
+  std::string survivors = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -70,6 +71,11 @@ int main(int argc, char** argv) {
                  "auto | on | off (draw a sample, then skip spheres behind its keys)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
+  app.add_option("--occlusion-survivors", survivors,
+                 "auto | workgroup | list (how occlusion culling draws the spheres it keeps; "
+                 "auto: workgroup on a CPU device, list on GPUs)")
+      ->check(CLI::IsMember({"auto", "workgroup", "list"}))
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -102,6 +108,7 @@ int main(int argc, char** argv) {
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
     options.occlusion_culling = vki::parse_occlusion_culling(occlusion);
+    options.occlusion_survivors = vki::parse_occlusion_survivors(survivors);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
@@ -139,6 +146,7 @@ int main(int argc, char** argv) {
         {"screen_bins_x", bins_x},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
+        {"occlusion_survivors", survivors},
         {"in_view", counts.in_view()},
         {"occluded", counts.occluded},
         {"large_footprint", counts.large},

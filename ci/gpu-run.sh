@@ -7,7 +7,8 @@
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # quick (not in the default): what the open issues wait on, for a call of a few minutes: the
 # tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
-# DEMO_RANKS (default 4) ranks sharing the GPU, and with ALT_BENCH its 100M rows.
+# DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling's two survivor passes at 100M,
+# and with ALT_BENCH its 100M rows.
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -38,7 +39,7 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
 fi
 if [[ $stages == *" quick "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|demo_cuda|CApi}
+  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|demo_cuda|CApi|Occlusion}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"
@@ -57,6 +58,15 @@ if [[ $stages == *" quick "* ]]; then
       done
     done
   fi
+  # Occlusion culling's two ways of drawing the spheres it keeps, beside the default, at 100M.
+  for round in 1 2; do
+    for variant in "" "--occlusion-culling on --occlusion-survivors list" \
+      "--occlusion-culling on --occlusion-survivors workgroup"; do
+      # shellcheck disable=SC2086  # the arguments are split on purpose
+      "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 --repeat 5 $variant |
+        sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
+    done
+  done
 fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
@@ -163,7 +173,7 @@ if [[ $stages == *" demo "* ]]; then
   # DEMO_RANKS=P: P ranks sharing the GPU, each stepping its slab with the CUDA DEM (halos and
   # migrants through the host) and compositing with DEMO_RANKS_PIPELINE (default ggg).
   if [ -n "${DEMO_RANKS:-}" ]; then
-    PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-100} EVERY=10 \
+    PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-100} \
       LAUNCH="mpirun --oversubscribe -np $DEMO_RANKS" RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
       bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda \
       --pipeline "${DEMO_RANKS_PIPELINE:-ggg}" | tee "$out/demo_overhead_ranks.md"

@@ -28,6 +28,8 @@ static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
 
 constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
                    kHizGroup = 256;
+// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
+constexpr uint64_t kSurvivorGroups = 4096;
 
 // Occlusion culling's hiz tiles across and down an image (hiz.comp).
 std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
@@ -98,9 +100,16 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
   const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.occlusion_culling == OcclusionCulling::On ||
-      (options.occlusion_culling == OcclusionCulling::Auto && cpu_device))
+      (options.occlusion_culling == OcclusionCulling::Auto && cpu_device)) {
+    const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
+                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
     occluded_pass_ =
-        &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), pass1_constants());
+        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
+                          sizeof(uint64_t), pass1_constants());
+    if (list)
+      survivors_pass_ =
+          &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
+  }
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -143,6 +152,21 @@ bool ComputeRasterizer::occlusion_culled(const FrameRequest& request, bool tiles
   return options_.occlusion_culling == OcclusionCulling::On ||
          double(particle_count_) >=
              kAutoOcclusionParticlesPerPixel * request.width * request.height;
+}
+
+OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
+  if (text == "auto") return OcclusionSurvivors::Auto;
+  if (text == "workgroup") return OcclusionSurvivors::Workgroup;
+  if (text == "list") return OcclusionSurvivors::List;
+  throw UsageError("--occlusion-survivors: expected auto, workgroup or list, got '" + text + "'");
+}
+
+// Room for a quarter of a chunk's spheres (8 bytes a particle, half its spheres' bytes), at
+// most 2^25 (1 GiB): dense frames keep fewer (27% at 100M random @4096²), and those past the
+// capacity are drawn in place.
+uint32_t ComputeRasterizer::survivor_capacity() const {
+  if (options_.survivor_capacity) return options_.survivor_capacity;
+  return static_cast<uint32_t>(std::min<uint64_t>(largest_chunk_ / 4 + 1, uint64_t{1} << 25));
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {
@@ -349,6 +373,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
     vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
     if (binned) vkCmdFillBuffer(cb, bins_.handle(), 0, VK_WHOLE_SIZE, 0);
+    if (occlusion && survivors_pass_) vkCmdFillBuffer(cb, survivors_.handle(), 0, 4, 0);
     vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     const uint64_t count = chunks_[c].count;
@@ -377,7 +402,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 
 // Pass 1 one thread per particle; with occlusion culling, first the sample of the particles
 // (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest
-// (rasterize_occluded.comp).
+// (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then its survivors).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
                                           uint64_t params, uint64_t count, bool occlusion) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
@@ -396,6 +421,13 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   }
   const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
   (occlusion ? *occluded_pass_ : small_pass_).dispatch(cb, &params, grid.x, grid.y);
+  if (occlusion && survivors_pass_) {
+    vk::compute_to_compute_barrier(cb);
+    const uint64_t groups = (uint64_t{survivor_capacity()} + kSmallGroup - 1) / kSmallGroup;
+    survivors_pass_->dispatch(
+        cb, &params,
+        static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
+  }
 }
 
 void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
@@ -457,6 +489,12 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     reserve(context_, hiz_, uint64_t{across} * down * sizeof(uint32_t),
             vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
+    if (survivors_pass_) {
+      p.survivor_capacity = survivor_capacity();
+      reserve(context_, survivors_, 16 + uint64_t{p.survivor_capacity} * 32,
+              vk::MemoryIntent::DeviceLocal);
+      p.survivors = survivors_.address();
+    }
   }
   frame.screen_binned = binned;
   frame.shared_tiles = tiles;

@@ -55,6 +55,12 @@ enum class OcclusionCulling { Auto, On, Off };
 OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
 constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
 
+// How occlusion culling draws the spheres it keeps (raster_params.glsl): gathered per workgroup
+// (rasterize_occluded.comp) or listed for a pass of their own (rasterize_occluded_list.comp and
+// rasterize_survivors.comp). Auto: gathered on a CPU device, listed on GPUs.
+enum class OcclusionSurvivors { Auto, Workgroup, List };
+OcclusionSurvivors parse_occlusion_survivors(const std::string& text);  // `auto|workgroup|list`
+
 // Particles per workgroup of the screen-binning passes (a multiple of 256).
 uint32_t bin_group_particles(uint64_t particles);
 
@@ -77,12 +83,14 @@ struct RasterOptions {
   // compares them).
   bool early_depth_test = true;
   OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
+  OcclusionSurvivors occlusion_survivors = OcclusionSurvivors::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
+  uint32_t survivor_capacity = 0;    // occlusion culling's survivor list; 0: from the particles
 };
 
 // Zero copy: spheres another API (CUDA) writes into Vulkan buffers, rendered in place. `spheres`
@@ -146,6 +154,7 @@ class ComputeRasterizer {
                      bool occlusion, vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
+  uint32_t survivor_capacity() const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
   std::vector<uint32_t> pass1_constants() const { return {!deferred_, options_.early_depth_test}; }
 
@@ -156,6 +165,7 @@ class ComputeRasterizer {
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_, &hiz_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;      // where the device has what it needs
   const vk::ComputePipeline* occluded_pass_ = nullptr;  // where occlusion culling may run
+  const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;   // Renderer::Graphics only
   struct ChunkBuffers {                                 // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
@@ -166,6 +176,7 @@ class ComputeRasterizer {
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
   vk::Buffer hiz_;  // occlusion culling: the farthest depth of each tile of the keys
+  vk::Buffer survivors_;  // and the survivor list
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;            // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;           // and by readbacks

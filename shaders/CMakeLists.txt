@@ -1,6 +1,7 @@
 # Compiles every pass in this folder to SPIR-V with glslang, validates it with spirv-val, and
 # embeds the words in the library (generated sources, never looked up at run time).
-set(VKINSITU_SHADERS rasterize_small rasterize_occluded rasterize_tiles rasterize_large
+set(VKINSITU_SHADERS rasterize_small rasterize_occluded rasterize_occluded_list rasterize_survivors
+                     rasterize_tiles rasterize_large
                      screen_bins_count bin_scan screen_bins_scatter hiz shade decode combine)
 # Graphics stages, with their extension; the accessor is the name without it.
 set(VKINSITU_GRAPHICS_SHADERS sphere_quad.vert sphere_ray.frag)

@@ -53,19 +53,23 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint occlusion_pass;       // kOcclusion*: which of the chunk's slots pass 1 draws, and how
   uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its farthest key depth, or 0
   uint hiz_tiles_x;          // hiz tiles across the image
-  uint pad0;
+  uint survivor_capacity;    // footprints `survivors` holds
+  uint64_t survivors;        // Survivors (draw_particle.glsl) of occlusion culling on GPUs, or 0
 };
-const uint kRasterParamsBytes = 248u;
+const uint kRasterParamsBytes = 256u;
 
 // Occlusion culling (rasterize_small.comp, hiz.comp, rasterize_occluded.comp): pass 1 first draws a
 // sample of the particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest
 // depth of each kHizTileSide x kHizTileSide tile of the keys, and pass 1 draws the rest, dropping
 // every sphere whose nearest point lies beyond the farthest depth of all the tiles its box touches:
 // keys only decrease, so such a sphere cannot win a pixel (the image is the same bit for bit).
-// rasterize_occluded.comp gathers each workgroup's spheres left to draw before drawing them, so
-// dropped ones leave whole subgroups idle rather than lanes beside drawing ones. (Listing the
-// survivors for a compact last pass instead measured 1.5x slower on lavapipe, each survivor
-// read and projected twice: docs/performance.md.)
+// The spheres left to draw (survivors) are drawn in one of two ways, so that dropped ones do not
+// leave lanes idle beside drawing ones. On a CPU device rasterize_occluded.comp gathers each
+// workgroup's survivors in shared memory and its first threads draw them (a global list measured
+// 1.5x slower there when each survivor was read and projected twice: docs/performance.md). On a
+// GPU that idles most of each workgroup's subgroups, and too few are left to hide the key reads'
+// latency, so rasterize_occluded_list.comp appends the survivors' footprints to a list that
+// rasterize_survivors.comp then draws with every subgroup full.
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionSample = 1u;  // the sample: thread t draws slot t * kOcclusionSampleStride
 const uint kOcclusionRest = 2u;    // every other slot, dropped where hidden behind hiz

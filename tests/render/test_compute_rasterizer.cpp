@@ -357,7 +357,16 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::Off},
       {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
       {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
-      {.screen_bins = ScreenBins::Off, .early_depth_test = false}};
+      {.screen_bins = ScreenBins::Off, .early_depth_test = false},
+      // The survivor list of GPUs, also with too little room (the rest drawn in place).
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::List},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .survivor_capacity = 100},
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Workgroup}};
   for (Quality quality : {Quality::Exact, Quality::Fast}) {
     r.quality = quality;
     for (size_t v = 0; v < variants.size(); ++v) {
@@ -392,6 +401,8 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
   EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
   EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
+  EXPECT_THROW(parse_occlusion_survivors("global"), UsageError);
+  EXPECT_EQ(parse_occlusion_survivors("list"), OcclusionSurvivors::List);
 }
 
 // Exact depth ties between two particles: deferred shading keeps the smaller index (the
