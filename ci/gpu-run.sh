@@ -14,7 +14,8 @@
 # (bench_readback); render: the renderer table; billion: 10^9 particles
 # at 4096x4096; interop: zero copy vs copy-in per frame (bench_zero_copy); accuracy:
 # bench_accuracy; pipelines: GGG/GCG/GCC (bench/pipelines.sh); demo: visualization overhead
-# (bench/demo_overhead.sh, 6M particles on the CUDA DEM). Exit status 3: no Vulkan device works.
+# (bench/demo_overhead.sh, 6M particles on the CUDA DEM); demo-ranks (not in the default): the
+# same on DEMO_RANKS ranks only. Exit status 3: no Vulkan device works.
 set -uo pipefail
 cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
@@ -162,6 +163,19 @@ if [[ $stages == *" pipelines "* ]]; then
   echo "== GGG / GCG / GCC"
   REPEAT=${REPEAT:-2} bash bench/pipelines.sh "$B" | tee "$out/pipelines.md"
 fi
+# P = DEMO_RANKS (default 4) ranks sharing the GPU, each stepping its slab with the CUDA DEM
+# (halos and migrants through the host) and compositing with DEMO_RANKS_PIPELINE (default ggg),
+# for every K of EVERY.
+demo_on_ranks() {
+  PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-100} \
+    LAUNCH="mpirun --oversubscribe -np ${DEMO_RANKS:-4}" RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
+    bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda \
+    --pipeline "${DEMO_RANKS_PIPELINE:-ggg}" | tee -a "$out/demo_overhead_ranks.md"
+}
+if [[ $stages == *" demo-ranks "* ]]; then
+  echo "== visualization overhead on ${DEMO_RANKS:-4} ranks sharing the GPU"
+  demo_on_ranks
+fi
 if [[ $stages == *" demo "* ]]; then
   echo "== visualization overhead"
   # The CUDA DEM has no --async (it writes the zero-copy buffers in place); PNGs are written in
@@ -170,14 +184,7 @@ if [[ $stages == *" demo "* ]]; then
   PARTICLES=6000000 MODES=sync STEPS=100 RUNS_JSONL="$out/demo_runs.jsonl" \
     bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda |
     tee "$out/demo_overhead.md"
-  # DEMO_RANKS=P: P ranks sharing the GPU, each stepping its slab with the CUDA DEM (halos and
-  # migrants through the host) and compositing with DEMO_RANKS_PIPELINE (default ggg).
-  if [ -n "${DEMO_RANKS:-}" ]; then
-    PARTICLES=6000000 MODES=sync STEPS=${DEMO_RANKS_STEPS:-100} \
-      LAUNCH="mpirun --oversubscribe -np $DEMO_RANKS" RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
-      bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda \
-      --pipeline "${DEMO_RANKS_PIPELINE:-ggg}" | tee "$out/demo_overhead_ranks.md"
-  fi
+  [ -n "${DEMO_RANKS:-}" ] && demo_on_ranks
   if [ "${SYNC_WRITE:-1}" != 0 ]; then
     PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 bash bench/demo_overhead.sh \
       "$B/apps/vkinsitu" --backend cuda --write sync | tee "$out/demo_overhead_sync_write.md"
