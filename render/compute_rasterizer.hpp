@@ -163,11 +163,11 @@ class ComputeRasterizer {
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_, &hiz_pass_;
-  const vk::ComputePipeline* tile_pass_ = nullptr;      // where the device has what it needs
-  const vk::ComputePipeline* occluded_pass_ = nullptr;  // where occlusion culling may run
+  const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
+  const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
-  std::unique_ptr<GraphicsSpherePass> graphics_pass_;   // Renderer::Graphics only
-  struct ChunkBuffers {                                 // one upload chunk's particle data
+  std::unique_ptr<GraphicsSpherePass> graphics_pass_;    // Renderer::Graphics only
+  struct ChunkBuffers {                                  // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
   };
   std::vector<ChunkBuffers> uploaded_;
@@ -175,7 +175,7 @@ class ComputeRasterizer {
   // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies, and the
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
-  vk::Buffer hiz_;  // occlusion culling: the farthest depth of each tile of the keys
+  vk::Buffer hiz_;        // occlusion culling: the farthest depth of each tile of the keys
   vk::Buffer survivors_;  // and the survivor list
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;            // reused by uploads on devices whose memory the host cannot map
