@@ -5,7 +5,8 @@
 #   STAGES="tests readback render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
-# quick (not in the default): what the open issues wait on, for a call of a few minutes: the
+# quick (not in the default; its parts quick-tests, quick-demo, quick-render are stages too): what
+# the open issues wait on, for a call of a few minutes: the
 # tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
 # DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling's two survivor passes at 100M,
 # and with ALT_BENCH its 100M rows.
@@ -21,6 +22,8 @@ cd "$(dirname "$0")/.." || exit 1
 out=${OUT:-out}
 mkdir -p "$out"
 stages=" ${STAGES:-tests readback render billion interop accuracy pipelines demo} "
+# quick is its three parts, which a short call can also run as stages of their own.
+stages=${stages/ quick / quick-tests quick-demo quick-render }
 status=0  # non-zero when the tests failed (a benchmark's failure shows in its output)
 B=${BUILD:-build-gpu}
 if ! . ci/gpu-env.sh; then
@@ -38,18 +41,22 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
   mkdir -p "$(dirname "$cmake_here")" && ln -sf "$(command -v cmake)" "$cmake_here" ||
     echo "cannot link $cmake_here to this cmake"
 fi
-if [[ $stages == *" quick "* ]]; then
+if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
   quick_tests=${QUICK_TESTS:-dem_mpi_cuda|demo_cuda|CApi|Occlusion}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"
+fi
+if [[ $stages == *" quick-demo "* ]]; then
   # The CUDA DEM on one rank, then on P slabs (halos through the host) compositing with ggg.
   PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 RUNS_JSONL="$out/demo_runs.jsonl" \
     bash bench/demo_overhead.sh "$B/apps/vkinsitu" --backend cuda | tee "$out/demo_overhead.md"
   PARTICLES=6000000 MODES=sync STEPS=100 EVERY=10 RUNS_JSONL="$out/demo_ranks_runs.jsonl" \
     LAUNCH="mpirun --oversubscribe -np ${DEMO_RANKS:-4}" bash bench/demo_overhead.sh \
     "$B/apps/vkinsitu" --backend cuda --pipeline ggg | tee "$out/demo_overhead_ranks.md"
+fi
+if [[ $stages == *" quick-render "* ]]; then
   if [ -n "${ALT_BENCH:-}" ]; then
     for round in 1 2; do
       for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
