@@ -9,7 +9,7 @@
 # the open issues wait on, for a call of a few minutes: the
 # tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
 # DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling's two survivor passes at 100M,
-# and with ALT_BENCH its 100M rows.
+# and with ALT_BENCH its 100M rows (ROUNDS alternations, default 2).
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -58,7 +58,7 @@ if [[ $stages == *" quick-demo "* ]]; then
 fi
 if [[ $stages == *" quick-render "* ]]; then
   if [ -n "${ALT_BENCH:-}" ]; then
-    for round in 1 2; do
+    for round in $(seq "${ROUNDS:-2}"); do
       for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
         tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
         "$bench" --particles random:100000000 --size 4096x4096 --repeat 5 |
@@ -67,7 +67,7 @@ if [[ $stages == *" quick-render "* ]]; then
     done
   fi
   # Occlusion culling's two ways of drawing the spheres it keeps, beside the default, at 100M.
-  for round in 1 2; do
+  for round in $(seq "${ROUNDS:-2}"); do
     for variant in "" "--occlusion-culling on --occlusion-survivors list" \
       "--occlusion-culling on --occlusion-survivors workgroup"; do
       # shellcheck disable=SC2086  # the arguments are split on purpose
@@ -120,7 +120,7 @@ if [[ $stages == *" render-short "* ]]; then
   # ALT_BENCH: an experiment's bench_render (built from another branch), alternated with this
   # build's on the target rows, each line tagged with the build it came from.
   if [ -n "${ALT_BENCH:-}" ]; then
-    for round in 1 2; do
+    for round in $(seq "${ROUNDS:-2}"); do
       for args in "random:100000000 --size 4096x4096" "random:6000000"; do
         for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
           tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
