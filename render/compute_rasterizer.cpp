@@ -28,8 +28,9 @@ static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
 
 constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
                    kHizGroup = 256;
-// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
-constexpr uint64_t kSurvivorGroups = 4096;
+// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each). The
+// list's entries (32 bytes each) are at most kMostSurvivors.
+constexpr uint64_t kSurvivorGroups = 4096, kMostSurvivors = uint64_t{1} << 25;
 
 // Occlusion culling's hiz tiles across and down an image (hiz.comp).
 std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
@@ -92,6 +93,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
               UsageError,
               "--screen-bins-x: expected 1 to " << glsl::kMaxScreenBinsX << " bins across, got "
                                                 << options.screen_bins_x);
+  VKI_REQUIRE(options.survivor_capacity <= kMostSurvivors, UsageError,
+              "survivor capacity " << options.survivor_capacity << ": at most " << kMostSurvivors);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
   const vk::DeviceInfo& info = context.info();
@@ -99,8 +102,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
   const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  if (options.occlusion_culling == OcclusionCulling::On ||
-      (options.occlusion_culling == OcclusionCulling::Auto && cpu_device)) {
+  if (options.renderer == Renderer::Compute &&
+      (options.occlusion_culling == OcclusionCulling::On ||
+       (options.occlusion_culling == OcclusionCulling::Auto && cpu_device))) {
     const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
                       (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
     occluded_pass_ =
@@ -161,12 +165,21 @@ OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
   throw UsageError("--occlusion-survivors: expected auto, workgroup or list, got '" + text + "'");
 }
 
-// Room for a quarter of a chunk's spheres (8 bytes a particle, half its spheres' bytes), at
-// most 2^25 (1 GiB): dense frames keep fewer (27% at 100M random @4096²), and those past the
-// capacity are drawn in place.
-uint32_t ComputeRasterizer::survivor_capacity() const {
+// Room for a third of a chunk's spheres (~11 bytes a particle), at most kMostSurvivors (1 GiB):
+// dense frames keep fewer (27% at 100M random @4096²), and those past the capacity are drawn in
+// place.
+uint32_t ComputeRasterizer::survivor_capacity(uint64_t chunk) const {
   if (options_.survivor_capacity) return options_.survivor_capacity;
-  return static_cast<uint32_t>(std::min<uint64_t>(largest_chunk_ / 4 + 1, uint64_t{1} << 25));
+  return static_cast<uint32_t>(std::min(chunk / 3 + 1, kMostSurvivors));
+}
+
+// Occlusion culling's own buffers where it may run (hiz tiles, the survivor list), for the
+// memory check of an upload of chunks of `chunk` particles.
+uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
+  if (!occluded_pass_) return 0;
+  const auto [across, down] = hiz_tiles(request);
+  const uint64_t list = survivors_pass_ ? 16 + uint64_t{survivor_capacity(chunk)} * 32 : 0;
+  return uint64_t{across} * down * sizeof(uint32_t) + list;
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {
@@ -217,12 +230,14 @@ uint64_t ComputeRasterizer::chunk_particles() const {
 }
 
 void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
-                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels) {
+                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels,
+                           uint64_t pass_bytes) {
   const uint64_t n = particles.size(), chunk = std::min(n, chunk_particles);
   const uint64_t per_particle =
       16 + (with_scalars ? 4 : 0) + (particles.global_index.empty() ? 0 : 4);
   // + a chunk's large list, screen-bin order and bins; the keys, RGBA8 and depth of the image
-  const uint64_t bytes = n * per_particle + 3 * chunk * sizeof(uint32_t) + image_pixels * 16;
+  const uint64_t bytes =
+      n * per_particle + 3 * chunk * sizeof(uint32_t) + image_pixels * 16 + pass_bytes;
   VKI_REQUIRE(bytes <= info.device_local_heap_bytes, UsageError,
               particles.source << ": " << n << " particles need " << bytes
                                << " bytes of device memory (" << per_particle
@@ -247,9 +262,10 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
               particles.source << ": " << particles.global_index.size() << " global indices for "
                                << n << " particles");
   const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
-  check_particle_memory(context_.info(), particles, with_scalars, chunk_particles(),
-                        uint64_t{request.width} * request.height);
   const uint64_t per_chunk = chunk_particles();
+  check_particle_memory(context_.info(), particles, with_scalars, per_chunk,
+                        uint64_t{request.width} * request.height,
+                        occlusion_bytes(request, std::min(n, per_chunk)));
   prepare(request, n, std::min(n, per_chunk), frame);
   const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
   uploaded_.resize(chunks);  // frees the buffers of chunks a bigger upload needed
@@ -423,7 +439,8 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   (occlusion ? *occluded_pass_ : small_pass_).dispatch(cb, &params, grid.x, grid.y);
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
-    const uint64_t groups = (uint64_t{survivor_capacity()} + kSmallGroup - 1) / kSmallGroup;
+    const uint64_t groups =
+        (uint64_t{survivor_capacity(largest_chunk_)} + kSmallGroup - 1) / kSmallGroup;
     survivors_pass_->dispatch(
         cb, &params,
         static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
@@ -490,7 +507,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
             vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (survivors_pass_) {
-      p.survivor_capacity = survivor_capacity();
+      p.survivor_capacity = survivor_capacity(largest_chunk_);
       reserve(context_, survivors_, 16 + uint64_t{p.survivor_capacity} * 32,
               vk::MemoryIntent::DeviceLocal);
       p.survivors = survivors_.address();

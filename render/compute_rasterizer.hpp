@@ -90,7 +90,8 @@ struct RasterOptions {
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
-  uint32_t survivor_capacity = 0;    // occlusion culling's survivor list; 0: from the particles
+  uint32_t survivor_capacity = 0;    // occlusion culling's survivor list (at most 2^25); 0: a
+                                     // third of a chunk's particles
 };
 
 // Zero copy: spheres another API (CUDA) writes into Vulkan buffers, rendered in place. `spheres`
@@ -106,10 +107,11 @@ struct SharedSpheres {
 };
 
 // Refuses, with how many bytes it needs, an upload of `particles` (16 bytes each, 4 more for a
-// scalar or a global index, plus per-chunk work buffers and 16 bytes per image pixel: keys,
-// RGBA8, depth) that the device's memory cannot hold.
+// scalar or a global index, plus per-chunk work buffers, 16 bytes per image pixel: keys, RGBA8,
+// depth, and `pass_bytes` of optional passes' buffers) that the device's memory cannot hold.
 void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
-                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels);
+                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels,
+                           uint64_t pass_bytes = 0);
 
 enum class Payload : uint32_t { Color = 0, Id = 1 };  // raster_params.glsl kPayload*
 
@@ -154,7 +156,8 @@ class ComputeRasterizer {
                      bool occlusion, vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
-  uint32_t survivor_capacity() const;
+  uint32_t survivor_capacity(uint64_t chunk) const;
+  uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
   std::vector<uint32_t> pass1_constants() const { return {!deferred_, options_.early_depth_test}; }
 

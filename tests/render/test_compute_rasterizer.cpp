@@ -387,6 +387,24 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
     }
   }
+  // Chunks colored by ID and shaded in pass 1, with a list larger than any chunk's survivors:
+  // a chunk drawing another's survivors (a list not emptied between chunks) changes colours.
+  {
+    FrameRequest by_id = r;
+    by_id.quality = Quality::Exact;
+    by_id.style.color_by = ColorBy::Id;
+    RasterOptions on = {.screen_bins = ScreenBins::Off,
+                        .deferred_shading = DeferredShading::Off,
+                        .occlusion_culling = OcclusionCulling::On,
+                        .occlusion_survivors = OcclusionSurvivors::List,
+                        .chunk_particles = 3000,
+                        .survivor_capacity = 3000};
+    RasterOptions off = on;
+    off.occlusion_culling = OcclusionCulling::Off;
+    expect_same_frame(ComputeRasterizer(context(), on).render(p, by_id),
+                      ComputeRasterizer(context(), off).render(p, by_id));
+  }
+  EXPECT_THROW(ComputeRasterizer(context(), {.survivor_capacity = (1u << 25) + 1}), UsageError);
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
