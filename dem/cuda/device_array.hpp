@@ -42,6 +42,7 @@ class DeviceArray {
   void upload(const std::vector<T>& host, cudaStream_t stream) {
     VKI_REQUIRE(host.size() == count_, Error,
                 "dem: uploading " << host.size() << " values into a device array of " << count_);
+    if (count_ == 0) return;
     VKI_CUDA_CHECK(cudaMemcpyAsync(data_, host.data(), bytes(), cudaMemcpyHostToDevice, stream));
   }
   // The first `count` values into host (resized); there once the stream has synchronized.
@@ -49,6 +50,7 @@ class DeviceArray {
     VKI_REQUIRE(count <= count_, Error,
                 "dem: downloading " << count << " values from a device array of " << count_);
     host.resize(count);
+    if (count == 0) return;  // an empty rank: no copy from a possibly null array
     VKI_CUDA_CHECK(
         cudaMemcpyAsync(host.data(), data_, count * sizeof(T), cudaMemcpyDeviceToHost, stream));
   }
