@@ -103,6 +103,22 @@ void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visuali
   report.exchange_ms = simulation.exchange_ms();
 }
 
+// Runs `step`: on several ranks an exception becomes the returned message, for agree_on_run to
+// fail every rank with; on one it propagates as it is.
+template <class Step>
+std::string attempt(DemoRanks& ranks, Step&& step) {
+  if (ranks.size() == 1) {
+    step();
+    return {};
+  }
+  try {
+    step();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
 int run_demo(const DemoFlags& flags) {
   std::unique_ptr<DemoRanks> ranks = open_ranks(flags.async);
   DemoMachine machine;
@@ -110,21 +126,26 @@ int run_demo(const DemoFlags& flags) {
   machine.cuda = ranks->all(cuda_machine());
 #endif
   DemoFlags f = flags;
+  vk::DeviceInfo device{};
+  std::string error = attempt(*ranks, [&] {
 #ifdef VKINSITU_HAVE_CUDA
-  // The CUDA DEM and the GGG combine use the CUDA device current on this thread: one per rank,
-  // by local rank; the zero-copy buffers need Vulkan to render on that same GPU.
-  const bool cuda_dem = machine.cuda && wants_cuda(f, true);
-  if (cuda_dem || (machine.cuda && f.pipeline == "ggg")) {
-    const int cuda_device = cuda::bind_local_rank_device();
-    if (cuda_dem) f.device = cuda_vulkan_device(f.device, cuda_device);
-  }
+    // The CUDA DEM and the GGG combine use the CUDA device current on this thread: one per
+    // rank, by local rank; the zero-copy buffers need Vulkan to render on that same GPU.
+    const bool cuda_dem = machine.cuda && wants_cuda(f, true);
+    if (cuda_dem || (machine.cuda && f.pipeline == "ggg")) {
+      const int cuda_device = cuda::bind_local_rank_device();
+      if (cuda_dem) f.device = cuda_vulkan_device(f.device, cuda_device);
+    }
 #endif
-  const vk::DeviceInfo device = resolve_device(f.device);
-  machine.gpu = ranks->all(device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
+    device = resolve_device(f.device);
+  });
+  machine.gpu = ranks->all(error.empty() && device.type == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
   machine.device_name = device.name;
   machine.ranks_per_node = ranks->per_node();
   machine.ranks = ranks->size();
-  const DemoPlan plan = make_demo_plan(f, machine);
+  DemoPlan plan;
+  if (error.empty()) error = attempt(*ranks, [&] { plan = make_demo_plan(f, machine); });
+  agree_on_run(*ranks, error, describe_run(plan));
   make_out_dir(*ranks, plan.out_dir);
 
   vkinsitu::Context context = ranks->open(plan.vis);

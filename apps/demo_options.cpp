@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <sstream>
 #include <thread>
 
 #include "insitu/config.hpp"
@@ -208,6 +209,18 @@ DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
   plan.json = f.json;
   plan.video = !f.no_video;
   return plan;
+}
+
+std::string describe_run(const DemoPlan& plan) {
+  const dem::DemConfig& d = plan.dem;
+  std::ostringstream out;
+  out.precision(17);
+  out << d.particle_count << " particles in a " << d.box[0] << " x " << d.box[1] << " x "
+      << d.box[2] << " m box (seed " << d.seed << "), " << plan.steps << " steps, a "
+      << plan.vis.width << "x" << plan.vis.height << " frame every " << plan.every << " into "
+      << plan.out_dir << (plan.async ? ", --async" : "")
+      << (plan.cuda ? ", CUDA DEM" : ", CPU DEM");
+  return out.str();
 }
 
 }  // namespace vki::apps

@@ -1,6 +1,10 @@
 // The single-rank DemoRanks; demo_ranks_mpi.cpp has the MPI one.
 #include "apps/demo_ranks.hpp"
 
+#include <sstream>
+
+#include "util/error.hpp"
+
 namespace vki::apps {
 namespace {
 
@@ -13,6 +17,7 @@ class SingleRank final : public DemoRanks {
   vkinsitu::Context open(const vki_config& config) override { return vkinsitu::Context(config); }
   bool all(bool value) override { return value; }
   void max(std::vector<double>&) override {}
+  std::vector<std::string> all_gather(const std::string& value) override { return {value}; }
 
  private:
   dem::SingleRankDomain domain_;
@@ -21,6 +26,25 @@ class SingleRank final : public DemoRanks {
 }  // namespace
 
 std::unique_ptr<DemoRanks> single_rank() { return std::make_unique<SingleRank>(); }
+
+void agree_on_run(DemoRanks& ranks, const std::string& error, const std::string& description) {
+  if (ranks.size() == 1) {
+    VKI_REQUIRE(error.empty(), UsageError, error);
+    return;
+  }
+  // One gather carries both: "!" + error, or "=" + description.
+  const std::vector<std::string> all =
+      ranks.all_gather(error.empty() ? "=" + description : "!" + error);
+  std::ostringstream failed, runs;
+  bool same = true;
+  for (size_t r = 0; r < all.size(); ++r) {
+    if (all[r][0] == '!') failed << "\n  rank " << r << ": " << all[r].substr(1);
+    runs << "\n  rank " << r << ": " << all[r].substr(1);
+    same = same && all[r] == all[0];
+  }
+  VKI_REQUIRE(failed.str().empty(), UsageError, "the ranks' flags:" << failed.str());
+  VKI_REQUIRE(same, UsageError, "the ranks disagree on the run:" << runs.str());
+}
 
 #ifndef VKINSITU_HAVE_MPI
 std::unique_ptr<DemoRanks> mpi_ranks(bool) { return nullptr; }

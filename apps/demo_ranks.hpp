@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dem/domain.hpp"
@@ -26,7 +27,16 @@ class DemoRanks {
   virtual bool all(bool value) = 0;
   // Collective: each element replaced by its maximum over the ranks.
   virtual void max(std::vector<double>& values) = 0;
+  // Collective: every rank's `value`, in rank order.
+  virtual std::vector<std::string> all_gather(const std::string& value) = 0;
 };
+
+// Collective: every rank passes its own error (empty if none) or, without one, the description
+// of what it is about to run. Throws UsageError on every rank, naming each rank's error or
+// listing the descriptions, unless no rank failed and all describe the same run: so a rank whose
+// flags are bad, or that means another run (MPMD launches), fails them all instead of leaving
+// the others waiting in the DEM's exchanges.
+void agree_on_run(DemoRanks& ranks, const std::string& error, const std::string& description);
 
 // One rank, no MPI.
 std::unique_ptr<DemoRanks> single_rank();

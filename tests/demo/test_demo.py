@@ -231,6 +231,24 @@ class Mpi(DemoTest):
         self.assert_same_frames("gcg", "ggg")
 
 
+    def test_ranks_that_disagree_fail_together(self):
+        """An MPMD launch whose ranks mean different runs, or where one rank's flag is bad: every
+        rank exits 2 naming the difference, at once (no rank left in the DEM's exchanges), and
+        nothing is written."""
+        common = [BIN, "demo", "--out", "o", "--no-video"] + SMALL
+        for flag, value, words in (("--steps", "8", ["disagree", "8 steps"]),
+                                   ("--every", "-1", ["rank 1", "--every"])):
+            with self.subTest(flag=flag):
+                other = list(common)
+                other[other.index(flag) + 1] = value
+                r = run([MPIRUN, "-np", "1"] + common + [":", "-np", "1"] + other, self.dir)
+                info = describe(r)
+                self.assertNotEqual(r.returncode, 0, info)
+                for word in words:
+                    self.assertIn(word, r.stderr, info)
+                self.assertEqual(tree(self.dir), set(), info)
+
+
 def main():
     global BIN, MPIRUN, RANKS
     if len(sys.argv) < 3 or sys.argv[2] not in ("single", "flags", "video", "mpi"):
