@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "apps/commands.hpp"
 #include "apps/demo_options.hpp"
@@ -91,7 +92,10 @@ void take_maximum(DemoRanks& ranks, DemoReport& r) {
 // The DEM on the CPU (every rank its slab), handing its arrays to the API at visualized steps.
 void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visualizer,
                  DemoProgress& progress, DemoReport& report) {
-  dem::Simulation simulation(plan.dem, ranks.domain(), plan.threads);
+  std::optional<dem::Simulation> made;
+  agree(ranks, "setting up the DEM",
+        attempt(ranks, [&] { made.emplace(plan.dem, ranks.domain(), plan.threads); }));
+  dem::Simulation& simulation = *made;
   visualizer.visualize(simulation, 0);
   for (uint64_t step = 1; step <= plan.steps; ++step) {
     const Clock::time_point step_start = Clock::now();
@@ -101,22 +105,6 @@ void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visuali
     progress.update(step, step / plan.every + 1);
   }
   report.exchange_ms = simulation.exchange_ms();
-}
-
-// Runs `step`: on several ranks an exception becomes the returned message, for agree_on_run to
-// fail every rank with; on one it propagates as it is.
-template <class Step>
-std::string attempt(DemoRanks& ranks, Step&& step) {
-  if (ranks.size() == 1) {
-    step();
-    return {};
-  }
-  try {
-    step();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return {};
 }
 
 int run_demo(const DemoFlags& flags) {
@@ -145,7 +133,7 @@ int run_demo(const DemoFlags& flags) {
   machine.ranks = ranks->size();
   DemoPlan plan;
   if (error.empty()) error = attempt(*ranks, [&] { plan = make_demo_plan(f, machine); });
-  agree_on_run(*ranks, error, describe_run(plan));
+  agree(*ranks, "the run", error, describe_run(plan));
   make_out_dir(*ranks, plan.out_dir);
 
   vkinsitu::Context context = ranks->open(plan.vis);
@@ -158,7 +146,7 @@ int run_demo(const DemoFlags& flags) {
     const Clock::time_point start = Clock::now();
 #ifdef VKINSITU_HAVE_CUDA
     if (plan.cuda)
-      run_cuda_bed(plan, ranks->domain(), context, visualizer, progress, report);
+      run_cuda_bed(plan, *ranks, context, visualizer, progress, report);
     else
 #endif
       run_cpu_bed(plan, *ranks, visualizer, progress, report);

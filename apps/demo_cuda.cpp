@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "cuda_interop/vulkan_device.hpp"
 #include "dem/cuda/cuda_simulation.hpp"
@@ -15,9 +16,13 @@ std::string cuda_vulkan_device(const std::string& requested, int cuda_device) {
   return requested == "auto" ? cuda::vulkan_device_request(cuda_device) : requested;
 }
 
-void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
+void run_cuda_bed(const DemoPlan& plan, DemoRanks& ranks, vkinsitu::Context& context,
                   DemoVisualizer& visualizer, DemoProgress& progress, DemoReport& report) {
-  dem::CudaSimulation simulation(plan.dem, domain);
+  dem::Domain& domain = ranks.domain();
+  // Device memory may run out on some ranks of a shared GPU only.
+  std::optional<dem::CudaSimulation> made;
+  agree(ranks, "setting up the CUDA DEM", attempt(ranks, [&] { made.emplace(plan.dem, domain); }));
+  dem::CudaSimulation& simulation = *made;
   // On several ranks particles migrate: the buffers have room for half as many again as the
   // rank starts with, the frame says how many it holds, and a rank that outgrows them
   // allocates anew (rarely: the bed keeps its slabs roughly even).

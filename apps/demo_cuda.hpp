@@ -10,9 +10,9 @@
 
 #include "apps/demo_options.hpp"
 #include "apps/demo_progress.hpp"
+#include "apps/demo_ranks.hpp"
 #include "apps/demo_report.hpp"
 #include "apps/demo_visualizer.hpp"
-#include "dem/domain.hpp"
 #include "vkinsitu/vkinsitu.hpp"
 
 namespace vki::apps {
@@ -26,7 +26,7 @@ std::string cuda_vulkan_device(const std::string& requested, int cuda_device);
 // Runs plan.steps steps, visualizing step 0 and every plan.every-th; adds the DEM's GPU time
 // (steps enqueued until the stream drained) to report.simulation_ms, its slab exchange's to
 // report.exchange_ms.
-void run_cuda_bed(const DemoPlan& plan, dem::Domain& domain, vkinsitu::Context& context,
+void run_cuda_bed(const DemoPlan& plan, DemoRanks& ranks, vkinsitu::Context& context,
                   DemoVisualizer& visualizer, DemoProgress& progress, DemoReport& report);
 
 }  // namespace vki::apps

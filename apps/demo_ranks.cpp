@@ -27,23 +27,24 @@ class SingleRank final : public DemoRanks {
 
 std::unique_ptr<DemoRanks> single_rank() { return std::make_unique<SingleRank>(); }
 
-void agree_on_run(DemoRanks& ranks, const std::string& error, const std::string& description) {
+void agree(DemoRanks& ranks, const std::string& step, const std::string& error,
+           const std::string& description) {
   if (ranks.size() == 1) {
-    VKI_REQUIRE(error.empty(), UsageError, error);
+    VKI_REQUIRE(error.empty(), UsageError, step << ": " << error);
     return;
   }
   // One gather carries both: "!" + error, or "=" + description.
   const std::vector<std::string> all =
       ranks.all_gather(error.empty() ? "=" + description : "!" + error);
-  std::ostringstream failed, runs;
+  std::ostringstream failed, described;
   bool same = true;
   for (size_t r = 0; r < all.size(); ++r) {
     if (all[r][0] == '!') failed << "\n  rank " << r << ": " << all[r].substr(1);
-    runs << "\n  rank " << r << ": " << all[r].substr(1);
+    described << "\n  rank " << r << ": " << all[r].substr(1);
     same = same && all[r] == all[0];
   }
-  VKI_REQUIRE(failed.str().empty(), UsageError, "the ranks' flags:" << failed.str());
-  VKI_REQUIRE(same, UsageError, "the ranks disagree on the run:" << runs.str());
+  VKI_REQUIRE(failed.str().empty(), UsageError, step << ":" << failed.str());
+  VKI_REQUIRE(same, UsageError, "the ranks disagree on " << step << ":" << described.str());
 }
 
 #ifndef VKINSITU_HAVE_MPI

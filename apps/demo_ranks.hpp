@@ -5,6 +5,7 @@
 // the same on one rank and on many.
 #pragma once
 
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,12 +32,30 @@ class DemoRanks {
   virtual std::vector<std::string> all_gather(const std::string& value) = 0;
 };
 
-// Collective: every rank passes its own error (empty if none) or, without one, the description
-// of what it is about to run. Throws UsageError on every rank, naming each rank's error or
-// listing the descriptions, unless no rank failed and all describe the same run: so a rank whose
-// flags are bad, or that means another run (MPMD launches), fails them all instead of leaving
-// the others waiting in the DEM's exchanges.
-void agree_on_run(DemoRanks& ranks, const std::string& error, const std::string& description);
+// Collective: every rank passes its own error in `step` (empty if none) and, without one, the
+// description of what it is about to do (empty where there is nothing to compare). Throws
+// UsageError on every rank, naming each rank's error or listing the descriptions, unless no
+// rank failed and all describe the same: so a rank whose flags are bad, that means another run
+// (MPMD launches) or whose DEM could not be set up fails them all, instead of leaving the
+// others waiting in the DEM's exchanges.
+void agree(DemoRanks& ranks, const std::string& step, const std::string& error,
+           const std::string& description = {});
+
+// Runs `step`: on several ranks an exception becomes the returned message, for agree() to fail
+// every rank with; on one it propagates as it is.
+template <class Step>
+std::string attempt(DemoRanks& ranks, Step&& step) {
+  if (ranks.size() == 1) {
+    step();
+    return {};
+  }
+  try {
+    step();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
 
 // One rank, no MPI.
 std::unique_ptr<DemoRanks> single_rank();
