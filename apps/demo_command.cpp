@@ -93,8 +93,8 @@ void take_maximum(DemoRanks& ranks, DemoReport& r) {
 void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visualizer,
                  DemoProgress& progress, DemoReport& report) {
   std::optional<dem::Simulation> made;
-  agree(ranks, "setting up the DEM",
-        attempt(ranks, [&] { made.emplace(plan.dem, ranks.domain(), plan.threads); }));
+  ranks.agree("setting up the DEM",
+              attempt(ranks, [&] { made.emplace(plan.dem, ranks.domain(), plan.threads); }), "");
   dem::Simulation& simulation = *made;
   visualizer.visualize(simulation, 0);
   for (uint64_t step = 1; step <= plan.steps; ++step) {
@@ -133,7 +133,7 @@ int run_demo(const DemoFlags& flags) {
   machine.ranks = ranks->size();
   DemoPlan plan;
   if (error.empty()) error = attempt(*ranks, [&] { plan = make_demo_plan(f, machine); });
-  agree(*ranks, "the run", error, describe_run(plan));
+  ranks->agree("the run", error, describe_run(plan));
   make_out_dir(*ranks, plan.out_dir);
 
   vkinsitu::Context context = ranks->open(plan.vis);

@@ -21,7 +21,8 @@ void run_cuda_bed(const DemoPlan& plan, DemoRanks& ranks, vkinsitu::Context& con
   dem::Domain& domain = ranks.domain();
   // Device memory may run out on some ranks of a shared GPU only.
   std::optional<dem::CudaSimulation> made;
-  agree(ranks, "setting up the CUDA DEM", attempt(ranks, [&] { made.emplace(plan.dem, domain); }));
+  ranks.agree("setting up the CUDA DEM", attempt(ranks, [&] { made.emplace(plan.dem, domain); }),
+              "");
   dem::CudaSimulation& simulation = *made;
   // On several ranks particles migrate: the buffers have room for half as many again as the
   // rank starts with, the frame says how many it holds, and a rank that outgrows them

@@ -47,7 +47,7 @@ bool wants_cuda(const DemoFlags& flags, bool cuda_machine);
 // Throws UsageError naming the flag for every bad value, before anything is written or run.
 DemoPlan make_demo_plan(const DemoFlags& flags, const DemoMachine& machine);
 
-// What every rank must agree on (agree_on_run): the bed, the steps, the frames' size and files.
+// What every rank must agree on (DemoRanks::agree): the bed, the steps, the frames' size and files.
 std::string describe_run(const DemoPlan& plan);
 
 // The bed for `particles`: the default 20 000-particle scene scaled by (particles / 20 000)^(1/3)

@@ -28,18 +28,15 @@ class DemoRanks {
   virtual bool all(bool value) = 0;
   // Collective: each element replaced by its maximum over the ranks.
   virtual void max(std::vector<double>& values) = 0;
-  // Collective: every rank's `value`, in rank order.
-  virtual std::vector<std::string> all_gather(const std::string& value) = 0;
+  // Collective: every rank passes its own error in `step` (empty if none) and, unless
+  // `description` is empty, what it is about to do. Throws UsageError on every rank, naming
+  // each rank's error or listing the descriptions, unless no rank failed and all describe the
+  // same (composite::agree and agree_same): so a rank whose flags are bad, that means another
+  // run (MPMD launches) or whose DEM could not be set up fails them all, instead of leaving the
+  // others waiting in the DEM's exchanges.
+  virtual void agree(const std::string& step, const std::string& error,
+                     const std::string& description) = 0;
 };
-
-// Collective: every rank passes its own error in `step` (empty if none) and, without one, the
-// description of what it is about to do (empty where there is nothing to compare). Throws
-// UsageError on every rank, naming each rank's error or listing the descriptions, unless no
-// rank failed and all describe the same: so a rank whose flags are bad, that means another run
-// (MPMD launches) or whose DEM could not be set up fails them all, instead of leaving the
-// others waiting in the DEM's exchanges.
-void agree(DemoRanks& ranks, const std::string& step, const std::string& error,
-           const std::string& description = {});
 
 // Runs `step`: on several ranks an exception becomes the returned message, for agree() to fail
 // every rank with; on one it propagates as it is.

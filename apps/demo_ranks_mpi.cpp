@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "apps/demo_ranks.hpp"
+#include "composite/mpi_transport.hpp"
 #include "dem/mpi_domain.hpp"
 #include "util/error.hpp"
 #include "vkinsitu/vkinsitu_mpi.hpp"
@@ -57,17 +58,10 @@ class MpiRanks final : public DemoRanks {
     MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     return every == 1;
   }
-  std::vector<std::string> all_gather(const std::string& value) override {
-    int length = static_cast<int>(value.size());
-    std::vector<int> lengths(size_), offsets(size_);
-    MPI_Allgather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    for (int r = 1; r < size_; ++r) offsets[r] = offsets[r - 1] + lengths[r - 1];
-    std::string joined(static_cast<size_t>(offsets.back() + lengths.back()), '\0');
-    MPI_Allgatherv(value.data(), length, MPI_CHAR, joined.data(), lengths.data(), offsets.data(),
-                   MPI_CHAR, MPI_COMM_WORLD);
-    std::vector<std::string> all;
-    for (int r = 0; r < size_; ++r) all.push_back(joined.substr(offsets[r], lengths[r]));
-    return all;
+  void agree(const std::string& step, const std::string& error,
+             const std::string& description) override {
+    composite::agree(*transport_, step, error);
+    if (!description.empty()) composite::agree_same(*transport_, step, description);
   }
   void max(std::vector<double>& values) override {
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
@@ -76,6 +70,8 @@ class MpiRanks final : public DemoRanks {
 
  private:
   MpiRuntime runtime_;  // first in, last out
+  // For agree(): its own duplicate of MPI_COMM_WORLD.
+  std::unique_ptr<composite::Transport> transport_ = composite::make_mpi_transport();
   int rank_ = 0, size_ = 1;
   unsigned per_node_ = 1;
   std::optional<dem::MpiDomain> domain_;
