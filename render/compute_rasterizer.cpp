@@ -37,6 +37,13 @@ std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
   const uint32_t side = glsl::kHizTileSide;
   return {(request.width + side - 1) / side, (request.height + side - 1) / side};
 }
+uint64_t hiz_bytes(const FrameRequest& request) {
+  const auto [across, down] = hiz_tiles(request);
+  return uint64_t{across} * down * sizeof(uint32_t);
+}
+
+// The survivor list (draw_particle.glsl): a 16-byte header, then 32 bytes a footprint.
+uint64_t survivor_list_bytes(uint32_t capacity) { return 16 + uint64_t{capacity} * 32; }
 
 // Grows `buffer` to hold at least `bytes`; contents are not kept.
 void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
@@ -177,9 +184,7 @@ uint32_t ComputeRasterizer::survivor_capacity(uint64_t chunk) const {
 // memory check of an upload of chunks of `chunk` particles.
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
-  const auto [across, down] = hiz_tiles(request);
-  const uint64_t list = survivors_pass_ ? 16 + uint64_t{survivor_capacity(chunk)} * 32 : 0;
-  return uint64_t{across} * down * sizeof(uint32_t) + list;
+  return hiz_bytes(request) + (survivors_pass_ ? survivor_list_bytes(survivor_capacity(chunk)) : 0);
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {
@@ -501,14 +506,12 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   const bool occlusion = occlusion_culled(request, tiles);
   if (occlusion) {
-    const auto [across, down] = hiz_tiles(request);
-    p.hiz_tiles_x = across;
-    reserve(context_, hiz_, uint64_t{across} * down * sizeof(uint32_t),
-            vk::MemoryIntent::DeviceLocal);
+    p.hiz_tiles_x = hiz_tiles(request).first;
+    reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (survivors_pass_) {
       p.survivor_capacity = survivor_capacity(largest_chunk_);
-      reserve(context_, survivors_, 16 + uint64_t{p.survivor_capacity} * 32,
+      reserve(context_, survivors_, survivor_list_bytes(p.survivor_capacity),
               vk::MemoryIntent::DeviceLocal);
       p.survivors = survivors_.address();
     }
