@@ -3,8 +3,8 @@
 // <out>/frame_<step>.png (and demo.mp4 when ffmpeg is present), with a progress bar and a closing
 // table of where the time went. Under an MPI launcher every rank steps its slab of the bed and the
 // frames are composited sort-last. Flags are checked before anything runs or is written; every
-// failure after that is collective (the API agrees on errors; everything else here is the same on
-// every rank), so no rank hangs.
+// failure after that is collective (the API agrees on errors) or, in a DEM step, stops every rank
+// (step_or_stop_all), so no rank hangs.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -99,7 +99,10 @@ void run_cpu_bed(const DemoPlan& plan, DemoRanks& ranks, DemoVisualizer& visuali
   visualizer.visualize(simulation, 0);
   for (uint64_t step = 1; step <= plan.steps; ++step) {
     const Clock::time_point step_start = Clock::now();
-    simulation.step();
+    step_or_stop_all(ranks, [&] {
+      injected_failure(plan, ranks.rank(), step, step);
+      simulation.step();
+    });
     report.simulation_ms += ms_since(step_start);
     if (step % plan.every == 0) visualizer.visualize(simulation, static_cast<int64_t>(step));
     progress.update(step, step / plan.every + 1);

@@ -52,8 +52,11 @@ void run_cuda_bed(const DemoPlan& plan, DemoRanks& ranks, vkinsitu::Context& con
   for (uint64_t step = 0; step < plan.steps;) {
     const uint64_t next = std::min(plan.steps, (step / plan.every + 1) * plan.every);
     const Clock::time_point start = Clock::now();
-    simulation.advance(next - step);
-    simulation.synchronize();  // the DEM's time, not the next frame's
+    step_or_stop_all(ranks, [&] {
+      injected_failure(plan, ranks.rank(), step + 1, next);
+      simulation.advance(next - step);
+      simulation.synchronize();  // the DEM's time, not the next frame's
+    });
     report.simulation_ms += ms_since(start);
     step = next;
     if (step % plan.every == 0) frame(step);

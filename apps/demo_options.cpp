@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -208,7 +210,20 @@ DemoPlan make_demo_plan(const DemoFlags& f, const DemoMachine& machine) {
   plan.async = f.async;
   plan.json = f.json;
   plan.video = !f.no_video;
+  if (const char* fail = std::getenv("VKINSITU_DEMO_FAIL")) {
+    const std::vector<std::string_view> parts = split(fail, ':');
+    VKI_REQUIRE(parts.size() == 2, UsageError,
+                "VKINSITU_DEMO_FAIL: '" << fail << "' is not RANK:STEP");
+    plan.fail_rank = static_cast<int>(std::min<uint64_t>(
+        parse_u64(parts[0], "VKINSITU_DEMO_FAIL's rank"), std::numeric_limits<int>::max()));
+    plan.fail_step = parse_u64(parts[1], "VKINSITU_DEMO_FAIL's step");
+  }
   return plan;
+}
+
+void injected_failure(const DemoPlan& plan, int rank, uint64_t first, uint64_t last) {
+  VKI_REQUIRE(rank != plan.fail_rank || plan.fail_step < first || plan.fail_step > last, Error,
+              "the DEM failed at step " << plan.fail_step << " (VKINSITU_DEMO_FAIL)");
 }
 
 std::string describe_run(const DemoPlan& plan) {

@@ -29,7 +29,14 @@ struct DemoPlan {
   std::string out_dir, device_name;
   bool gpu_defaults = false, async = false, json = false, video = true;
   bool cuda = false;  // --backend cuda: the DEM steps on the GPU and writes the frames' buffers
+  // Test hook, VKINSITU_DEMO_FAIL=RANK:STEP: that rank's DEM throws at that step, so the test
+  // can see a failure on one rank stop them all (step_or_stop_all). -1: none.
+  int fail_rank = -1;
+  uint64_t fail_step = 0;
 };
+
+// Throws the hook's failure when this rank's DEM is about to run steps [first, last].
+void injected_failure(const DemoPlan& plan, int rank, uint64_t first, uint64_t last);
 
 // Where the run happens, as found before the plan is made.
 struct DemoMachine {

@@ -18,6 +18,7 @@ class SingleRank final : public DemoRanks {
   void agree(const std::string& step, const std::string& error, const std::string&) override {
     VKI_REQUIRE(error.empty(), UsageError, step << ": " << error);
   }
+  [[noreturn]] void stop_all(const std::string& error) override { throw Error(error); }
 
  private:
   dem::SingleRankDomain domain_;

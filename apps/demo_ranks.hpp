@@ -36,6 +36,9 @@ class DemoRanks {
   // others waiting in the DEM's exchanges.
   virtual void agree(const std::string& step, const std::string& error,
                      const std::string& description) = 0;
+  // Ends every rank at once after printing `error` as this rank's (MPI_Abort, exit status 1):
+  // for failures of work the ranks do not agree on, such as a DEM step. On one rank, throws it.
+  [[noreturn]] virtual void stop_all(const std::string& error) = 0;
 };
 
 // Runs `step`: on several ranks an exception becomes the returned message, for agree() to fail
@@ -52,6 +55,22 @@ std::string attempt(DemoRanks& ranks, Step&& step) {
     return e.what();
   }
   return {};
+}
+
+// Runs `step`, work the ranks do not agree on (agreeing on every DEM step would cost a
+// collective a step): on several ranks an exception stops them all (stop_all) instead of
+// leaving the others waiting in the next halo exchange; on one it propagates as it is.
+template <class Step>
+void step_or_stop_all(DemoRanks& ranks, Step&& step) {
+  if (ranks.size() == 1) {
+    step();
+    return;
+  }
+  try {
+    step();
+  } catch (const std::exception& e) {
+    ranks.stop_all(e.what());
+  }
 }
 
 // One rank, no MPI.

@@ -1,6 +1,8 @@
 // DemoRanks over MPI_COMM_WORLD (built with VKINSITU_MPI).
 #include <mpi.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 
 #include "apps/demo_ranks.hpp"
@@ -62,6 +64,13 @@ class MpiRanks final : public DemoRanks {
              const std::string& description) override {
     composite::agree(*transport_, step, error);
     if (!description.empty()) composite::agree_same(*transport_, step, description);
+  }
+  [[noreturn]] void stop_all(const std::string& error) override {
+    std::fprintf(stderr, "vkinsitu: failed: rank %d of %d: %s; stopping every rank\n", rank_, size_,
+                 error.c_str());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    std::abort();  // MPI_Abort does not return
   }
   void max(std::vector<double>& values) override {
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,

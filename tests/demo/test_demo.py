@@ -7,10 +7,12 @@ Usage: test_demo.py PATH_TO_VKINSITU single|flags
 single: one rank, synchronous and --async: the frames of every K-th step are written, decode, are
         not blank, show the particles moving, and --async renders exactly the same frames; the
         progress lines and --json report are well formed.
-flags:  every bad flag exits 2 naming the flag, and nothing is written.
+flags:  every bad flag exits 2 naming the flag, and nothing is written; a failing DEM step
+        (VKINSITU_DEMO_FAIL) exits 1 naming it.
 video:  with ffmpeg on PATH (else skipped), demo.mp4 is an MP4 made of this run's frames only.
 mpi:    mpirun -np RANKS, synchronous and --async, gives frames identical to one rank's (the DEM
-        is bit-identical across rank counts and compositing by min across partitions).
+        is bit-identical across rank counts and compositing by min across partitions); ranks
+        that disagree on the run fail together, and a DEM step failing on one rank stops all.
 
 Runs with VKINSITU_VALIDATION=1 and VKINSITU_DEVICE=cpu unless the caller set the device. A suite
 whose every test is skipped (no ffmpeg; an MPI without MPI_THREAD_MULTIPLE) prints "[  SKIPPED ]".
@@ -47,9 +49,9 @@ def environment():
     return env
 
 
-def run(command, cwd):
-    return subprocess.run(command, cwd=cwd, env=environment(), capture_output=True, text=True,
-                          timeout=TIMEOUT_S)
+def run(command, cwd, **env):
+    return subprocess.run(command, cwd=cwd, env=dict(environment(), **env), capture_output=True,
+                          text=True, timeout=TIMEOUT_S)
 
 
 def describe(result):
@@ -70,10 +72,24 @@ class DemoTest(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
 
-    def demo(self, out, extra=(), ranks=None):
+    def demo(self, out, extra=(), ranks=None, **env):
         launcher = [MPIRUN, "-np", str(ranks)] if ranks else []
         return run(launcher + [BIN, "demo", "--out", out, "--json"] + SMALL + list(extra),
-                   self.dir)
+                   self.dir, **env)
+
+    def assert_failed_at_450(self, result, out, words):
+        """The run failed (VKINSITU_DEMO_FAIL at step 450) with `words` in its errors, and left
+        only the frames before it, whole (a frame being written when MPI_Abort came may leave its
+        temporary file, never a frame under its own name)."""
+        info = describe(result)
+        self.assertNotIn(result.returncode, (0, 2), info)
+        for word in words:
+            self.assertIn(word, result.stderr, info)
+        frames = sorted(f for f in tree(os.path.join(self.dir, out)) if ".tmp-" not in f)
+        self.assertEqual(frames, FRAMES[:len(frames)], info)
+        self.assertLessEqual(len(frames), 2, info)
+        for name in frames:
+            pixels(os.path.join(self.dir, out, name))
 
     def assert_run(self, result, out):
         """The run succeeded: its report, and exactly the expected frames (no video here)."""
@@ -180,6 +196,16 @@ class Flags(DemoTest):
                 self.assertIn(needle, r.stderr, describe(r))
                 self.assertEqual(tree(d), set(), describe(r))
 
+    def test_failure_hook(self):
+        """VKINSITU_DEMO_FAIL=RANK:STEP, the hook of the ranks' failure test: a bad value is an
+        error naming it; on one rank the failing step exits 1 naming it, keeping earlier frames."""
+        r = run([BIN, "demo", "--out", "never"] + SMALL, self.dir, VKINSITU_DEMO_FAIL="1")
+        self.assertEqual(r.returncode, 2, describe(r))
+        self.assertIn("VKINSITU_DEMO_FAIL: '1' is not RANK:STEP", r.stderr, describe(r))
+        self.assertEqual(tree(self.dir), set(), describe(r))
+        r = self.demo("f", VKINSITU_DEMO_FAIL="0:450")
+        self.assert_failed_at_450(r, "f", ["failed: the DEM failed at step 450"])
+
     def test_out_that_is_a_file(self):
         with open(os.path.join(self.dir, "taken"), "w") as f:
             f.write("keep me")
@@ -230,6 +256,13 @@ class Mpi(DemoTest):
         self.assert_run(gcg, "gcg")
         self.assert_same_frames("gcg", "ggg")
 
+
+    def test_a_rank_failing_in_a_dem_step_stops_them_all(self):
+        """A DEM step that throws on one rank only (the VKINSITU_DEMO_FAIL hook) ends every rank
+        at once, naming the rank, instead of leaving the others in the next halo exchange."""
+        r = self.demo("f", ranks=RANKS, VKINSITU_DEMO_FAIL="1:450")
+        self.assert_failed_at_450(r, "f", ["rank 1 of %d" % RANKS, "failed at step 450",
+                                           "stopping every rank"])
 
     def test_ranks_that_disagree_fail_together(self):
         """An MPMD launch whose ranks mean different runs, or where one rank's flag is bad: every
