@@ -66,10 +66,12 @@ if [[ $stages == *" quick-render "* ]]; then
       done
     done
   fi
-  # Occlusion culling's two ways of drawing the spheres it keeps, beside the default, at 100M.
+  # Occlusion culling's two ways of drawing the spheres it keeps, beside the default, at 100M;
+  # and the list with 16 bins across (the fourth session's fastest binning of this scene).
   for round in $(seq "${ROUNDS:-2}"); do
     for variant in "" "--occlusion-culling on --occlusion-survivors list" \
-      "--occlusion-culling on --occlusion-survivors workgroup"; do
+      "--occlusion-culling on --occlusion-survivors workgroup" \
+      "--occlusion-culling on --occlusion-survivors list --screen-bins-x 16"; do
       # shellcheck disable=SC2086  # the arguments are split on purpose
       "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 --repeat 5 $variant |
         sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
