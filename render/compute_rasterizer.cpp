@@ -68,15 +68,6 @@ uint64_t segment_capacity(uint64_t particles) {
 
 bool use_deferred_shading(DeferredShading choice) { return choice != DeferredShading::Off; }
 
-// `flag auto|on|off` into an enum with those three values.
-template <class Choice>
-Choice parse_auto_on_off(const std::string& text, const char* flag) {
-  if (text == "auto") return Choice::Auto;
-  if (text == "on") return Choice::On;
-  if (text == "off") return Choice::Off;
-  throw UsageError(std::string(flag) + ": expected auto, on or off, got '" + text + "'");
-}
-
 }  // namespace
 
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
@@ -129,24 +120,10 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
   return across * down <= glsl::kScreenBins;
 }
 
-Renderer parse_renderer(const std::string& text) {
-  if (text == "compute") return Renderer::Compute;
-  if (text == "graphics") return Renderer::Graphics;
-  throw UsageError("--renderer: expected compute or graphics, got '" + text + "'");
-}
-
-ScreenBins parse_screen_bins(const std::string& text) {
-  return parse_auto_on_off<ScreenBins>(text, "--screen-bins");
-}
-
 bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
   if (graphics_pass_ || particle_count_ == 0) return false;
   if (options_.screen_bins != ScreenBins::Auto) return options_.screen_bins == ScreenBins::On;
   return uint64_t{request.width} * request.height * sizeof(uint64_t) > kAutoBinnedKeyBytes;
-}
-
-SharedTiles parse_shared_tiles(const std::string& text) {
-  return parse_auto_on_off<SharedTiles>(text, "--shared-tiles");
 }
 
 bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
@@ -154,22 +131,11 @@ bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
          shared_tiles_fit(request.width, request.height);
 }
 
-OcclusionCulling parse_occlusion_culling(const std::string& text) {
-  return parse_auto_on_off<OcclusionCulling>(text, "--occlusion-culling");
-}
-
 bool ComputeRasterizer::occlusion_culled(const FrameRequest& request, bool tiles) const {
   if (!occluded_pass_ || graphics_pass_ || tiles || particle_count_ == 0) return false;
   return options_.occlusion_culling == OcclusionCulling::On ||
          double(particle_count_) >=
              kAutoOcclusionParticlesPerPixel * request.width * request.height;
-}
-
-OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
-  if (text == "auto") return OcclusionSurvivors::Auto;
-  if (text == "workgroup") return OcclusionSurvivors::Workgroup;
-  if (text == "list") return OcclusionSurvivors::List;
-  throw UsageError("--occlusion-survivors: expected auto, workgroup or list, got '" + text + "'");
 }
 
 // Room for a third of a chunk's spheres (~11 bytes a particle), at most kMostSurvivors (1 GiB):
@@ -185,10 +151,6 @@ uint32_t ComputeRasterizer::survivor_capacity(uint64_t chunk) const {
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
   return hiz_bytes(request) + (survivors_pass_ ? survivor_list_bytes(survivor_capacity(chunk)) : 0);
-}
-
-DeferredShading parse_deferred_shading(const std::string& text) {
-  return parse_auto_on_off<DeferredShading>(text, "--deferred-shading");
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),

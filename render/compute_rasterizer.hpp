@@ -15,6 +15,7 @@
 #include "io/particles.hpp"
 #include "render/frame.hpp"
 #include "render/graphics_sphere_pass.hpp"
+#include "render/raster_options.hpp"
 #include "vk/buffer.hpp"
 #include "vk/compute_pipeline.hpp"
 #include "vk/context.hpp"
@@ -25,74 +26,12 @@ namespace vki {
 // When resolve() brings the decoded RGBA to the host: in the call, or later by read_rgba().
 enum class Readback { Now, Later };
 
-// Which pipeline draws the spheres; both give the same key image (render/graphics_sphere_pass.hpp).
-enum class Renderer { Compute, Graphics };
-Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphics`
-
-// Whether the compute renderer's pass 1 reads the particles in screen-binned order
-// (shaders/common/screen_bins.glsl). Auto: when the key image exceeds kAutoBinnedKeyBytes, past
-// which scattered key accesses miss the GPU's cache (measured, docs/performance.md).
-enum class ScreenBins { Auto, On, Off };
-ScreenBins parse_screen_bins(const std::string& text);  // `--screen-bins auto|on|off`
-constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
-
-enum class SharedTiles { Auto, On, Off };
-SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles auto|on|off`
-
-// Whether pass 1 writes index keys that a pass over the image then shades, once per pixel
-// (shaders/shade.comp), instead of shading every fragment that passes the early depth test.
-// Auto: on (measured faster on lavapipe, where a shader's branches cost whether taken or not,
-// and on the H100, where pass 1 without the shading code runs faster: docs/performance.md).
-enum class DeferredShading { Auto, On, Off };
-DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
-
-// Whether pass 1 draws a sample of the particles first and then skips, of the rest, every
-// sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
-// Never with shared tiles or the graphics renderer. Auto: on a CPU device (lavapipe) in frames
-// of at least kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x
-// faster; off on GPUs until one measures it (docs/performance.md).
-enum class OcclusionCulling { Auto, On, Off };
-OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
-constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
-
-// How occlusion culling draws the spheres it keeps (raster_params.glsl): gathered per workgroup
-// (rasterize_occluded.comp) or listed for a pass of their own (rasterize_occluded_list.comp and
-// rasterize_survivors.comp). Auto: gathered on a CPU device, listed on GPUs.
-enum class OcclusionSurvivors { Auto, Workgroup, List };
-OcclusionSurvivors parse_occlusion_survivors(const std::string& text);  // `auto|workgroup|list`
-
 // Particles per workgroup of the screen-binning passes (a multiple of 256).
 uint32_t bin_group_particles(uint64_t particles);
 
 // Whether a binned frame of this size can draw pass 1 in shared key tiles: its bins of
 // kBinTileSide x kBinTileSide pixels number at most kScreenBins (images up to 16.7 Mpixels).
 bool shared_tiles_fit(uint32_t width, uint32_t height);
-
-struct RasterOptions {
-  Renderer renderer = Renderer::Compute;
-  ScreenBins screen_bins = ScreenBins::Auto;
-  // Whether binned frames draw pass 1 in shared key tiles, where the device (64-bit shared
-  // atomics, 32 KiB of shared memory) and the image size allow; otherwise in screen_bins_x x
-  // screen_bins_x bins straight into the key image. Auto is off until a GPU measures them
-  // faster (docs/performance.md): on a CPU device (lavapipe), whose shared memory is ordinary
-  // memory, they measured 2x slower.
-  SharedTiles shared_tiles = SharedTiles::Auto;
-  DeferredShading deferred_shading = DeferredShading::Auto;
-  // Whether pass 1 reads a pixel's key before its atomicMin and skips the atomic when the key is
-  // already nearer. Off: no read, an atomic for every covered pixel (docs/performance.md
-  // compares them).
-  bool early_depth_test = true;
-  OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
-  OcclusionSurvivors occlusion_survivors = OcclusionSurvivors::Auto;
-  uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
-  uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
-  uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)
-  bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
-  uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
-  uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
-  uint32_t survivor_capacity = 0;    // occlusion culling's survivor list (at most 2^25); 0: a
-                                     // third of a chunk's particles
-};
 
 // Zero copy: spheres another API (CUDA) writes into Vulkan buffers, rendered in place. `spheres`
 // holds float32 (x, y, z, radius) per particle, positions minus `origin` (so the writer keeps
