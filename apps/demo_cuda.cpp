@@ -37,15 +37,19 @@ void run_cuda_bed(const DemoPlan& plan, DemoRanks& ranks, vkinsitu::Context& con
   // float32's precision.
   const auto frame = [&](uint64_t step) {
     const Clock::time_point start = Clock::now();
-    if (simulation.local_count() > room) {
-      room = room_for(simulation.local_count());
-      buffers = context.allocate(room, VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, true);
-    }
-    context.set_particle_count(simulation.local_count());
-    simulation.write_render_particles(static_cast<float*>(buffers.x),
-                                      static_cast<float*>(buffers.scalar), {0.0, 0.0, 0.0},
-                                      simulation.stream());
-    simulation.synchronize();
+    // This rank's own part of the frame (the allocation may fail on one rank of a shared GPU);
+    // visualize_written is collective and agrees on its errors.
+    step_or_stop_all(ranks, [&] {
+      if (simulation.local_count() > room) {
+        room = room_for(simulation.local_count());
+        buffers = context.allocate(room, VKI_FLOAT32, VKI_LAYOUT_AOS, VKI_MEMORY_CUDA, true);
+      }
+      context.set_particle_count(simulation.local_count());
+      simulation.write_render_particles(static_cast<float*>(buffers.x),
+                                        static_cast<float*>(buffers.scalar), {0.0, 0.0, 0.0},
+                                        simulation.stream());
+      simulation.synchronize();
+    });
     visualizer.visualize_written(static_cast<int64_t>(step), ms_since(start));
   };
   frame(0);
