@@ -8,6 +8,7 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/domain.hpp"
@@ -41,8 +42,8 @@ class DemoRanks {
   [[noreturn]] virtual void stop_all(const std::string& error) = 0;
 };
 
-// Runs `step`: on several ranks an exception becomes the returned message, for agree() to fail
-// every rank with; on one it propagates as it is.
+// Runs `step`: on several ranks an exception becomes the returned message (never empty), for
+// agree() to fail every rank with; on one it propagates as it is.
 template <class Step>
 std::string attempt(DemoRanks& ranks, Step&& step) {
   if (ranks.size() == 1) {
@@ -52,7 +53,7 @@ std::string attempt(DemoRanks& ranks, Step&& step) {
   try {
     step();
   } catch (const std::exception& e) {
-    return e.what();
+    return *e.what() ? e.what() : "an error without a message";
   }
   return {};
 }
@@ -62,15 +63,8 @@ std::string attempt(DemoRanks& ranks, Step&& step) {
 // leaving the others waiting in the next halo exchange; on one it propagates as it is.
 template <class Step>
 void step_or_stop_all(DemoRanks& ranks, Step&& step) {
-  if (ranks.size() == 1) {
-    step();
-    return;
-  }
-  try {
-    step();
-  } catch (const std::exception& e) {
-    ranks.stop_all(e.what());
-  }
+  const std::string error = attempt(ranks, std::forward<Step>(step));
+  if (!error.empty()) ranks.stop_all(error);
 }
 
 // One rank, no MPI.

@@ -132,7 +132,8 @@ bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
 }
 
 bool ComputeRasterizer::occlusion_culled(const FrameRequest& request, bool tiles) const {
-  if (!occluded_pass_ || graphics_pass_ || tiles || particle_count_ == 0) return false;
+  // occluded_pass_ exists only for the compute renderer.
+  if (!occluded_pass_ || tiles || particle_count_ == 0) return false;
   return options_.occlusion_culling == OcclusionCulling::On ||
          double(particle_count_) >=
              kAutoOcclusionParticlesPerPixel * request.width * request.height;
