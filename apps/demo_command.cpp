@@ -144,7 +144,7 @@ int run_demo(const DemoFlags& flags) {
   report.plan = &plan;
   report.ranks = ranks->size();
   {
-    DemoVisualizer visualizer(context, plan.async);
+    DemoVisualizer visualizer(context, *ranks, plan.async);
     DemoProgress progress(plan.steps, ranks->rank() == 0);
     const Clock::time_point start = Clock::now();
 #ifdef VKINSITU_HAVE_CUDA

@@ -12,7 +12,8 @@ vki_array doubles(const double* data) { return {data, VKI_FLOAT64, 0}; }
 
 }  // namespace
 
-DemoVisualizer::DemoVisualizer(vkinsitu::Context& context, bool async) : context_(context) {
+DemoVisualizer::DemoVisualizer(vkinsitu::Context& context, DemoRanks& ranks, bool async)
+    : context_(context), ranks_(ranks) {
   if (async) worker_.emplace();
 }
 
@@ -73,7 +74,7 @@ void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) 
   if (!worker_) {
     begin_frame();
     Clock::time_point start = Clock::now();
-    capture(simulation, false);
+    step_or_stop_all(ranks_, [&] { capture(simulation, false); });
     totals_.snapshot_ms += ms_since(start);
     start = Clock::now();
     render(step);
@@ -83,7 +84,7 @@ void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) 
   wait_idle();  // the render thread reads the snapshot until then
   begin_frame();
   const Clock::time_point start = Clock::now();
-  capture(simulation, true);
+  step_or_stop_all(ranks_, [&] { capture(simulation, true); });
   totals_.snapshot_ms += ms_since(start);
   // totals_ and frames_ are the render thread's until the next wait_idle.
   worker_->post([this, step] { render(step); });

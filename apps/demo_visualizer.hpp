@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/demo_ranks.hpp"
 #include "dem/simulation.hpp"
 #include "util/background_job.hpp"
 #include "vkinsitu/vkinsitu.hpp"
@@ -32,7 +33,8 @@ struct VisTotals {
 
 class DemoVisualizer {
  public:
-  DemoVisualizer(vkinsitu::Context& context, bool async);
+  // `ranks`: a snapshot that fails on one rank only (out of host memory) stops them all.
+  DemoVisualizer(vkinsitu::Context& context, DemoRanks& ranks, bool async);
   DemoVisualizer(const DemoVisualizer&) = delete;
   DemoVisualizer& operator=(const DemoVisualizer&) = delete;
 
@@ -60,6 +62,7 @@ class DemoVisualizer {
   void begin_frame();  // main thread, before a frame's snapshot: notes where the first one ended
 
   vkinsitu::Context& context_;
+  DemoRanks& ranks_;
   Snapshot snapshot_;
   vki_particle_arrays arrays_{};
   VisTotals totals_;
