@@ -17,27 +17,30 @@ DemoVisualizer::DemoVisualizer(vkinsitu::Context& context, DemoRanks& ranks, boo
   if (async) worker_.emplace();
 }
 
+// Rank-local work the ranks do not agree on: a failure here (out of host memory) stops them all.
 void DemoVisualizer::capture(const dem::Simulation& simulation, bool copy) {
-  const dem::ParticleState& s = simulation.state();
-  const std::size_t n = simulation.local_count();
-  snapshot_.speed.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    snapshot_.speed[i] = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-  arrays_ = {};
-  arrays_.count = n;
-  arrays_.memory = VKI_MEMORY_HOST;
-  arrays_.scalar = doubles(snapshot_.speed.data());
-  if (!copy) {  // the simulation's arrays stay put until its next step
-    arrays_.x = doubles(s.x.data()), arrays_.y = doubles(s.y.data());
-    arrays_.z = doubles(s.z.data()), arrays_.radius = doubles(s.radius.data());
-    return;
-  }
-  snapshot_.x.assign(s.x.begin(), s.x.begin() + n);
-  snapshot_.y.assign(s.y.begin(), s.y.begin() + n);
-  snapshot_.z.assign(s.z.begin(), s.z.begin() + n);
-  snapshot_.radius.assign(s.radius.begin(), s.radius.begin() + n);
-  arrays_.x = doubles(snapshot_.x.data()), arrays_.y = doubles(snapshot_.y.data());
-  arrays_.z = doubles(snapshot_.z.data()), arrays_.radius = doubles(snapshot_.radius.data());
+  step_or_stop_all(ranks_, [&] {
+    const dem::ParticleState& s = simulation.state();
+    const std::size_t n = simulation.local_count();
+    snapshot_.speed.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      snapshot_.speed[i] = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    arrays_ = {};
+    arrays_.count = n;
+    arrays_.memory = VKI_MEMORY_HOST;
+    arrays_.scalar = doubles(snapshot_.speed.data());
+    if (!copy) {  // the simulation's arrays stay put until its next step
+      arrays_.x = doubles(s.x.data()), arrays_.y = doubles(s.y.data());
+      arrays_.z = doubles(s.z.data()), arrays_.radius = doubles(s.radius.data());
+      return;
+    }
+    snapshot_.x.assign(s.x.begin(), s.x.begin() + n);
+    snapshot_.y.assign(s.y.begin(), s.y.begin() + n);
+    snapshot_.z.assign(s.z.begin(), s.z.begin() + n);
+    snapshot_.radius.assign(s.radius.begin(), s.radius.begin() + n);
+    arrays_.x = doubles(snapshot_.x.data()), arrays_.y = doubles(snapshot_.y.data());
+    arrays_.z = doubles(snapshot_.z.data()), arrays_.radius = doubles(snapshot_.radius.data());
+  });
 }
 
 void DemoVisualizer::render(int64_t step) {
@@ -74,7 +77,7 @@ void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) 
   if (!worker_) {
     begin_frame();
     Clock::time_point start = Clock::now();
-    step_or_stop_all(ranks_, [&] { capture(simulation, false); });
+    capture(simulation, false);
     totals_.snapshot_ms += ms_since(start);
     start = Clock::now();
     render(step);
@@ -84,7 +87,7 @@ void DemoVisualizer::visualize(const dem::Simulation& simulation, int64_t step) 
   wait_idle();  // the render thread reads the snapshot until then
   begin_frame();
   const Clock::time_point start = Clock::now();
-  step_or_stop_all(ranks_, [&] { capture(simulation, true); });
+  capture(simulation, true);
   totals_.snapshot_ms += ms_since(start);
   // totals_ and frames_ are the render thread's until the next wait_idle.
   worker_->post([this, step] { render(step); });
