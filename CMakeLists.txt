@@ -26,6 +26,7 @@ if(VKINSITU_SANITIZE)
   set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${_san}>")
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(VKINSITU_SANITIZE)  # vk/context.cpp keeps lavapipe mapped for LSan
 endif()
 
 if(VKINSITU_CUDA)

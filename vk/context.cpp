@@ -1,5 +1,7 @@
 #include "vk/context.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +31,19 @@ bool layer_available(const char* name) {
   return false;
 }
 
+// Sanitizer builds only: keeps lavapipe mapped until the process exits. The loader unloads the
+// driver with the last instance, and LeakSanitizer, which runs at exit, then reports lavapipe's
+// global allocations (still reachable while it is mapped; Mesa 22.3.6-1+deb12u2) as leaks from
+// an unknown module, failing every Vulkan test. Our own leaks are still reported.
+void keep_lavapipe_mapped() {
+#ifdef VKINSITU_SANITIZE
+  static void* const lavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+  (void)lavapipe;
+#endif
+}
+
 VkInstance create_instance(bool validation) {
+  keep_lavapipe_mapped();
   auto app = make<VkApplicationInfo>(VK_STRUCTURE_TYPE_APPLICATION_INFO);
   app.pApplicationName = "vkinsitu";
   app.pEngineName = "vkinsitu";
