@@ -17,13 +17,6 @@
 #include "tests/support/test_context.hpp"
 #include "util/error.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-// lavapipe's graphics pipelines leave ~100 bytes of driver allocations behind at exit, allocated
-// from its JIT-compiled code (no stack frame a suppression could name; the validation layer
-// confirms every Vulkan object of ours is destroyed). Memory errors are still caught.
-extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
-#endif
-
 namespace vki::test {
 namespace {
 
