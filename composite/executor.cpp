@@ -165,9 +165,16 @@ Schedule schedule_among(const std::vector<int>& active, int rank, uint32_t heigh
 
 }  // namespace
 
-CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& options,
+Strategy strategy_for(const Transport& transport, const CompositeOptions& options) {
+  if (options.strategy == Strategy::Auto && transport.latency_bound()) return Strategy::BinaryTree;
+  return options.strategy;
+}
+
+CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& asked,
                              bool image_is_empty) {
   Clock::time_point start = Clock::now();
+  CompositeOptions options = asked;
+  options.strategy = strategy_for(transport, asked);
   const int ranks = transport.size(), rank = transport.rank();
   VKI_REQUIRE(options.root >= 0 && options.root < ranks, UsageError,
               "compositing root " << options.root << " is not a rank of " << ranks);

@@ -41,6 +41,12 @@ struct CompositeStats {
   uint64_t bytes_received() const;
 };
 
+// What run_composite runs for `options.strategy`: itself, except Auto over a latency-bound
+// transport (Transport::latency_bound), which is the binary tree: P - 1 messages in all against
+// radix-k's P(P - 1) for P <= 8 (docs/performance.md measured 2.97 against 7.42 ms on 4 ranks
+// sharing an H200 over cuda-ipc).
+Strategy strategy_for(const Transport& transport, const CompositeOptions& options);
+
 // Collective over `transport`: every rank calls it with its own image of the same size.
 // `image_is_empty` lets a rank that rendered nothing in view (known without reading the image
 // back) drop out of the schedule.

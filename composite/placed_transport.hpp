@@ -18,6 +18,7 @@ class PlacedTransport : public Transport {
   int size() const override { return inner_.size(); }
   const char* name() const override { return inner_.name(); }
   MessageMemory memory() const override { return inner_.memory(); }
+  bool latency_bound() const override { return inner_.latency_bound(); }
   Request send(int peer, int tag, std::span<const std::byte> bytes) override {
     return inner_.send(placement_.at(static_cast<size_t>(peer)), tag, bytes);
   }

@@ -48,7 +48,8 @@ struct Schedule {
 };
 
 // Auto is radix-k with automatic_radix(P): for P <= 8 that is direct send in one round; above,
-// rounds of k close to 8. Every strategy gives all ranks the same number of rounds (some empty).
+// rounds of k close to 8 (the executor runs the binary tree instead over a latency-bound
+// transport: executor.hpp). Every strategy gives all ranks the same number of rounds (some empty).
 enum class Strategy { DirectSend, BinaryTree, BinarySwap, RadixK, Auto };
 
 struct StrategyOptions {

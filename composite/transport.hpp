@@ -35,6 +35,9 @@ class Transport {
   virtual int size() const = 0;
   virtual const char* name() const = 0;
   virtual MessageMemory memory() const { return MessageMemory::Host; }
+  // Whether a message's fixed cost outweighs its bytes by far (every rank on one GPU, where
+  // bytes move at memory speed): Strategy::Auto then takes the schedule of fewest messages.
+  virtual bool latency_bound() const { return false; }
 
   // `bytes` must stay valid until the request completes. A receive's span is its capacity; the
   // message may be shorter (Completion::bytes), never longer.

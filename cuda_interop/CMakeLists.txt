@@ -26,6 +26,7 @@ target_sources(vkinsitu_cuda PRIVATE
   message_kernels.cu
   device_messages.cpp
   cuda_ipc_transport.cpp
+  rank_gpus.cpp
   gpu_transports.cpp
 )
 find_path(VKINSITU_NCCL_INCLUDE_DIR nccl.h HINTS ${CUDAToolkit_INCLUDE_DIRS})

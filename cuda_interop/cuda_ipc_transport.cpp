@@ -46,13 +46,15 @@ std::span<std::byte> bytes_of(auto& value) { return std::as_writable_bytes(std::
 
 class CudaIpcTransport : public DeviceTransport {
  public:
-  explicit CudaIpcTransport(composite::Transport& control) : DeviceTransport(control) {
+  CudaIpcTransport(composite::Transport& control, bool one_gpu)
+      : DeviceTransport(control), one_gpu_(one_gpu) {
     cudaStream_t stream = nullptr;
     VKI_CUDA_CHECK(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
     stream_ = stream;
   }
   ~CudaIpcTransport() override { cudaStreamDestroy(stream_); }
   const char* name() const override { return "cuda-ipc"; }
+  bool latency_bound() const override { return one_gpu_; }
 
   Request send(int peer, int tag, std::span<const std::byte> bytes) override {
     Operation& op = add(true, peer, tag, const_cast<std::byte*>(bytes.data()), bytes.size());
@@ -130,13 +132,15 @@ class CudaIpcTransport : public DeviceTransport {
   }
 
   cudaStream_t stream_ = nullptr;
+  bool one_gpu_ = false;
   std::vector<std::unique_ptr<Operation>> operations_;
 };
 
 }  // namespace
 
-std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control) {
-  return std::make_unique<CudaIpcTransport>(control);
+std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control,
+                                                              bool one_gpu) {
+  return std::make_unique<CudaIpcTransport>(control, one_gpu);
 }
 
 std::string ranks_on_several_nodes(composite::Transport& control) {

@@ -12,8 +12,10 @@
 
 namespace vki::cuda {
 
-// Not collective; `control` must outlive the result.
-std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control);
+// Not collective; `control` must outlive the result. `one_gpu`: every rank runs on the same GPU,
+// where a message's copy costs far less than its handshake (Transport::latency_bound).
+std::unique_ptr<composite::Transport> make_cuda_ipc_transport(composite::Transport& control,
+                                                              bool one_gpu);
 
 // Collective over `control`: empty when every rank runs on one host, otherwise which hosts they
 // run on (CUDA IPC reaches the GPUs of one node only). The same answer on every rank.

@@ -2,6 +2,7 @@
 
 #include "cuda_interop/cuda_devices.hpp"
 #include "cuda_interop/cuda_ipc_transport.hpp"
+#include "cuda_interop/rank_gpus.hpp"
 #ifdef VKINSITU_GPU_NCCL
 #include "cuda_interop/nccl_transport.hpp"
 #endif
@@ -42,9 +43,10 @@ std::unique_ptr<composite::Transport> open_gpu_transport(const std::string& name
 #endif
   const std::string nodes = ranks_on_several_nodes(control);
   if (!nodes.empty()) throw composite::CollectiveError("--transport cuda-ipc: " + nodes);
+  const bool one_gpu = ranks_by_gpu(control).size() == 1;
   std::unique_ptr<composite::Transport> ipc;
   composite::collectively(control, "opening --transport cuda-ipc",
-                          [&] { ipc = make_cuda_ipc_transport(control); });
+                          [&] { ipc = make_cuda_ipc_transport(control, one_gpu); });
   return ipc;
 }
 

@@ -2,15 +2,13 @@
 
 #include <nccl.h>
 
-#include <array>
 #include <cstring>
-#include <map>
 #include <sstream>
 #include <vector>
 
 #include "cuda_interop/cuda_check.hpp"
 #include "cuda_interop/device_transport.hpp"
-#include "vk/device_info.hpp"
+#include "cuda_interop/rank_gpus.hpp"
 
 namespace vki::cuda {
 namespace {
@@ -35,26 +33,10 @@ struct Operation {
   bool transferred = false, returned = false;
 };
 
-std::string current_device_uuid() {
-  int device = 0;
-  VKI_CUDA_CHECK(cudaGetDevice(&device));
-  cudaDeviceProp prop{};
-  VKI_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
-  std::array<uint8_t, 16> uuid{};
-  std::memcpy(uuid.data(), prop.uuid.bytes, uuid.size());
-  return vk::uuid_string(uuid);
-}
-
-// Every rank's GPU, by UUID; ranks that share one are refused on every rank alike.
+// Ranks that share a GPU are refused on every rank alike.
 void require_one_rank_per_gpu(composite::Transport& control) {
-  std::string mine;
-  composite::collectively(control, "finding each rank's GPU",
-                          [&] { mine = current_device_uuid(); });
-  std::map<std::string, std::vector<int>> ranks_of;
-  std::vector<std::string> all = control.all_gather(mine);
-  for (size_t r = 0; r < all.size(); ++r) ranks_of[all[r]].push_back(static_cast<int>(r));
   std::ostringstream shared;
-  for (const auto& [uuid, ranks] : ranks_of) {
+  for (const auto& [uuid, ranks] : ranks_by_gpu(control)) {
     if (ranks.size() < 2) continue;
     shared << (shared.tellp() > 0 ? "; " : "") << "ranks";
     for (int r : ranks) shared << " " << r;

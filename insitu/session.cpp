@@ -13,6 +13,7 @@
 #ifdef VKINSITU_HAVE_CUDA
 #include "cuda_interop/cuda_compositor.hpp"
 #include "cuda_interop/cuda_ipc_transport.hpp"
+#include "cuda_interop/rank_gpus.hpp"
 #include "cuda_interop/vulkan_device.hpp"
 #include "insitu/cuda_particles.hpp"
 #endif
@@ -99,7 +100,6 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
     if (settings_.cuda_combine) {
       require_vulkan_on(*context_, cuda_device_);
       cuda_compositor_ = cuda::cuda_compositor(*context_);
-      gpu_transport_ = cuda::make_cuda_ipc_transport(t);
     }
 #endif
     const uint64_t pixels = uint64_t{settings_.width} * settings_.height;
@@ -116,6 +116,9 @@ Session::Session(std::shared_ptr<composite::Transport> transport, const vki_conf
     if (!nodes.empty())
       throw ApiError(VKI_ERROR_UNSUPPORTED, "vki_initialize: 'pipeline' ggg runs over cuda-ipc: " +
                                                 nodes + "; use gcg or gcc");
+    const bool one_gpu = cuda::ranks_by_gpu(t).size() == 1;
+    agreed_step(t, "vki_initialize: opening cuda-ipc", VKI_ERROR_DEVICE, VKI_ERROR_DEVICE,
+                [&] { gpu_transport_ = cuda::make_cuda_ipc_transport(t, one_gpu); });
   }
 #endif
 }

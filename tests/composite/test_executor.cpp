@@ -162,6 +162,58 @@ TEST(Executor, RanksWithEmptyImagesDropOut) {
   }
 }
 
+// A transport that says its messages cost more than their bytes (as cuda-ipc does with every
+// rank on one GPU), over another.
+class LatencyBoundTransport : public Transport {
+ public:
+  explicit LatencyBoundTransport(Transport& inner) : inner_(inner) {}
+  int rank() const override { return inner_.rank(); }
+  int size() const override { return inner_.size(); }
+  const char* name() const override { return "latency-bound"; }
+  bool latency_bound() const override { return true; }
+  Request send(int peer, int tag, std::span<const std::byte> bytes) override {
+    return inner_.send(peer, tag, bytes);
+  }
+  Request receive(int peer, int tag, std::span<std::byte> bytes) override {
+    return inner_.receive(peer, tag, bytes);
+  }
+  Completion wait_any(std::span<Request> requests) override { return inner_.wait_any(requests); }
+  std::vector<std::string> all_gather(const std::string& value) override {
+    return inner_.all_gather(value);
+  }
+
+ private:
+  Transport& inner_;
+};
+
+TEST(Executor, AutoOverALatencyBoundTransportSendsTheFewestMessages) {
+  const uint32_t w = 19, h = 11;
+  for (int ranks : {1, 2, 3, 4, 5, 8}) {
+    const std::vector<uint64_t> expected = expected_composite(ranks, w, h, Codec::Exact);
+    std::vector<uint64_t> root_keys;
+    uint64_t messages = 0;
+    std::mutex mutex;
+    run_local_ranks(ranks, [&](Transport& local) {
+      LatencyBoundTransport t(local);
+      CpuKeyImage image(w, h, synthetic_image(t.rank(), w, h));
+      const CompositeOptions options;  // Auto
+      EXPECT_EQ(strategy_for(t, options), Strategy::BinaryTree);
+      EXPECT_EQ(strategy_for(local, options), Strategy::Auto);
+      CompositeOptions direct;
+      direct.strategy = Strategy::DirectSend;
+      EXPECT_EQ(strategy_for(t, direct), Strategy::DirectSend) << "only Auto is chosen for";
+      CompositeStats stats = run_composite(t, image, options);
+      std::lock_guard lock(mutex);
+      for (const RoundStats& round : stats.rounds) messages += round.messages_sent;
+      if (t.rank() == 0) root_keys = image.keys();
+    });
+    EXPECT_EQ(root_keys, expected) << "ranks=" << ranks;
+    // The binary tree's P - 1 messages (its root owns the whole image: the gather sends none),
+    // against direct send's P(P - 1) + P - 1.
+    EXPECT_EQ(messages, uint64_t(ranks - 1)) << "ranks=" << ranks;
+  }
+}
+
 TEST(Executor, AgreementNamesTheFailingRank) {
   try {
     run_local_ranks(3, [&](Transport& t) {
