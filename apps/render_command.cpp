@@ -123,7 +123,7 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--occlusion-culling", f->occlusion_culling,
                   "auto | on | off: draw a sample first, then skip spheres wholly behind it "
-                  "(auto: on a CPU device from 0.5 particles a pixel)")
+                  "(auto: on from 0.5 particles a pixel)")
       ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")

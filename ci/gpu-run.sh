@@ -8,8 +8,8 @@
 # quick (not in the default; its parts quick-tests, quick-demo, quick-render are stages too): what
 # the open issues wait on, for a call of a few minutes: the
 # tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
-# DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling's two survivor passes at 100M,
-# and with ALT_BENCH its 100M rows (ROUNDS alternations, default 2).
+# DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling (default, off, workgroup
+# gather) at 6M and 100M, and with ALT_BENCH its 100M rows (ROUNDS alternations, default 2).
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -43,7 +43,7 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
 fi
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests=${QUICK_TESTS:-dem_mpi_cuda|demo_cuda|CApi|Occlusion}
+  quick_tests=${QUICK_TESTS:-Executor|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"
@@ -66,15 +66,19 @@ if [[ $stages == *" quick-render "* ]]; then
       done
     done
   fi
-  # Occlusion culling's two ways of drawing the spheres it keeps, beside the default, at 100M;
-  # and the list with 16 bins across (the fourth session's fastest binning of this scene).
+  # Occlusion culling at 6M @1024² and 100M @4096²: the default (culled, survivors listed on a
+  # GPU), without it, and the workgroup gather; at 100M also the list with 16 bins across (the
+  # fourth session's fastest binning of this scene).
   for round in $(seq "${ROUNDS:-2}"); do
-    for variant in "" "--occlusion-culling on --occlusion-survivors list" \
-      "--occlusion-culling on --occlusion-survivors workgroup" \
-      "--occlusion-culling on --occlusion-survivors list --screen-bins-x 16"; do
-      # shellcheck disable=SC2086  # the arguments are split on purpose
-      "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 --repeat 5 $variant |
-        sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
+    for scene in "random:6000000 --size 1024x1024 --repeat 9" \
+      "random:100000000 --size 4096x4096 --repeat 5"; do
+      for variant in "" "--occlusion-culling off" "--occlusion-survivors workgroup" \
+        "--screen-bins-x 16"; do
+        [[ $scene == random:6000000* && $variant == --screen-bins-x* ]] && continue
+        # shellcheck disable=SC2086  # the arguments are split on purpose
+        "$B/bench/bench_render" --particles $scene $variant |
+          sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
+      done
     done
   done
 fi

@@ -100,9 +100,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
   const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  if (options.renderer == Renderer::Compute &&
-      (options.occlusion_culling == OcclusionCulling::On ||
-       (options.occlusion_culling == OcclusionCulling::Auto && cpu_device))) {
+  if (options.renderer == Renderer::Compute && options.occlusion_culling != OcclusionCulling::Off) {
     const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
                       (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
     occluded_pass_ =

@@ -30,9 +30,10 @@ DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred
 
 // Whether pass 1 draws a sample of the particles first and then skips, of the rest, every
 // sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
-// Never with shared tiles or the graphics renderer. Auto: on a CPU device (lavapipe) in frames
-// of at least kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x
-// faster; off on GPUs until one measures it (docs/performance.md).
+// Never with shared tiles or the graphics renderer. Auto: on in frames of at least
+// kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x faster on
+// lavapipe (workgroup survivors) and 1.7x on an H200 at 100M @4096² (the survivor list;
+// docs/performance.md).
 enum class OcclusionCulling { Auto, On, Off };
 OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
 constexpr double kAutoOcclusionParticlesPerPixel = 0.5;

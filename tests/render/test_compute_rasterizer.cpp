@@ -411,10 +411,9 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                           .render(p, r);
   EXPECT_FALSE(tiles.occlusion_culled);
   EXPECT_EQ(tiles.counts.occluded, 0u);
-  // Auto: on a CPU device from kAutoOcclusionParticlesPerPixel particles a pixel; off on GPUs.
-  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  // Auto: on from kAutoOcclusionParticlesPerPixel particles a pixel, on every device.
   ASSERT_GT(double(p.size()), kAutoOcclusionParticlesPerPixel * 173 * 131);
-  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).occlusion_culled, cpu_device);
+  EXPECT_TRUE(ComputeRasterizer(context()).render(p, r).occlusion_culled);
   FrameRequest sparse = full_request(p, 400, 400, View::Iso);
   ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
   EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
