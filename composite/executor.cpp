@@ -191,6 +191,8 @@ CompositeStats run_composite(Transport& transport, KeyImage& image, const Compos
   std::unique_ptr<MessageStore> messages = message_store(transport, image);
   CompositeStats stats;
   stats.participants = static_cast<int>(active.size());
+  // Auto without a latency-bound transport is radix-k with automatic factors (schedule.hpp).
+  stats.strategy = options.strategy == Strategy::Auto ? Strategy::RadixK : options.strategy;
   int tag = 0;
   for (const Round& round : schedule.rounds)
     stats.rounds.push_back(run_round(transport, *messages, image, round, tag++, codec, true));

@@ -36,7 +36,8 @@ struct CompositeStats {
   double total_ms = 0;
   // What this rank owns after compositing (the whole image on the root after a gather).
   Region final_region;
-  int participants = 0;  // ranks that took part in the rounds
+  int participants = 0;                  // ranks that took part in the rounds
+  Strategy strategy = Strategy::RadixK;  // the schedule that ran: Auto resolved (strategy_for)
   uint64_t bytes_sent() const;
   uint64_t bytes_received() const;
 };

@@ -203,6 +203,9 @@ TEST(Executor, AutoOverALatencyBoundTransportSendsTheFewestMessages) {
       direct.strategy = Strategy::DirectSend;
       EXPECT_EQ(strategy_for(t, direct), Strategy::DirectSend) << "only Auto is chosen for";
       CompositeStats stats = run_composite(t, image, options);
+      EXPECT_EQ(stats.strategy, Strategy::BinaryTree);
+      CpuKeyImage again(w, h, synthetic_image(t.rank(), w, h));
+      EXPECT_EQ(run_composite(local, again, options).strategy, Strategy::RadixK);
       std::lock_guard lock(mutex);
       for (const RoundStats& round : stats.rounds) messages += round.messages_sent;
       if (t.rank() == 0) root_keys = image.keys();

@@ -119,6 +119,9 @@ class InvariantTest(MpiTestCase):
                 j = json.loads(r.stdout)  # rank 0 prints one JSON object, the others nothing
                 self.assertEqual(j["composite"]["ranks"], ranks, r.stdout)
                 self.assertEqual(j["composite"]["strategy"], strategy, r.stdout)
+                # host-mpi is not latency-bound: auto runs radix-k (executor.hpp).
+                self.assertEqual(j["composite"]["strategy_run"],
+                                 "radix-k" if strategy == "auto" else strategy, r.stdout)
                 self.assertEqual(j["composite"]["codec"], codec, r.stdout)
                 # --partition none: every rank renders (and counts) every particle.
                 copies = ranks if partition == "none" else 1
