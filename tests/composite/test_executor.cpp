@@ -11,6 +11,7 @@
 #include "composite/executor.hpp"
 #include "composite/local_transport.hpp"
 #include "render/key.hpp"
+#include "tests/support/forwarding_transport.hpp"
 #include "util/error.hpp"
 
 namespace vki::composite {
@@ -164,26 +165,11 @@ TEST(Executor, RanksWithEmptyImagesDropOut) {
 
 // A transport that says its messages cost more than their bytes (as cuda-ipc does with every
 // rank on one GPU), over another.
-class LatencyBoundTransport : public Transport {
+class LatencyBoundTransport : public test::ForwardingTransport {
  public:
-  explicit LatencyBoundTransport(Transport& inner) : inner_(inner) {}
-  int rank() const override { return inner_.rank(); }
-  int size() const override { return inner_.size(); }
+  using ForwardingTransport::ForwardingTransport;
   const char* name() const override { return "latency-bound"; }
   bool latency_bound() const override { return true; }
-  Request send(int peer, int tag, std::span<const std::byte> bytes) override {
-    return inner_.send(peer, tag, bytes);
-  }
-  Request receive(int peer, int tag, std::span<std::byte> bytes) override {
-    return inner_.receive(peer, tag, bytes);
-  }
-  Completion wait_any(std::span<Request> requests) override { return inner_.wait_any(requests); }
-  std::vector<std::string> all_gather(const std::string& value) override {
-    return inner_.all_gather(value);
-  }
-
- private:
-  Transport& inner_;
 };
 
 TEST(Executor, AutoOverALatencyBoundTransportSendsTheFewestMessages) {

@@ -10,32 +10,18 @@
 #include "composite/executor.hpp"
 #include "composite/local_transport.hpp"
 #include "render/key.hpp"
+#include "tests/support/forwarding_transport.hpp"
 
 namespace vki::composite {
 namespace {
 
 // The local transport claiming device memory: it copies bytes like any host transport, which is
 // all the executor may rely on.
-class DeviceClaimingTransport : public Transport {
+class DeviceClaimingTransport : public test::ForwardingTransport {
  public:
-  explicit DeviceClaimingTransport(Transport& host) : host_(host) {}
-  int rank() const override { return host_.rank(); }
-  int size() const override { return host_.size(); }
+  using ForwardingTransport::ForwardingTransport;
   const char* name() const override { return "fake-device"; }
   MessageMemory memory() const override { return MessageMemory::Device; }
-  Request send(int peer, int tag, std::span<const std::byte> bytes) override {
-    return host_.send(peer, tag, bytes);
-  }
-  Request receive(int peer, int tag, std::span<std::byte> bytes) override {
-    return host_.receive(peer, tag, bytes);
-  }
-  Completion wait_any(std::span<Request> requests) override { return host_.wait_any(requests); }
-  std::vector<std::string> all_gather(const std::string& value) override {
-    return host_.all_gather(value);
-  }
-
- private:
-  Transport& host_;
 };
 
 struct StoreCounts {
