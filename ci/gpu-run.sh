@@ -9,7 +9,8 @@
 # the open issues wait on, for a call of a few minutes: the
 # tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
 # DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling (default, off, workgroup
-# gather) at 6M and 100M, and with ALT_BENCH its 100M rows (ROUNDS alternations, default 2).
+# gather; input and Morton order) at 6M and 100M, and with ALT_BENCH its 100M rows (ROUNDS
+# alternations, default 2).
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -68,13 +69,15 @@ if [[ $stages == *" quick-render "* ]]; then
   fi
   # Occlusion culling at 6M @1024² and 100M @4096²: the default (culled, survivors listed on a
   # GPU), without it, and the workgroup gather; at 100M also the list with 16 bins across (the
-  # fourth session's fastest binning of this scene).
+  # fourth session's fastest binning of this scene), without bins, and in Morton order (a DEM
+  # code's cell order) with and without culling.
   for round in $(seq "${ROUNDS:-2}"); do
     for scene in "random:6000000 --size 1024x1024 --repeat 9" \
       "random:100000000 --size 4096x4096 --repeat 5"; do
       for variant in "" "--occlusion-culling off" "--occlusion-survivors workgroup" \
-        "--screen-bins-x 16"; do
-        [[ $scene == random:6000000* && $variant == --screen-bins-x* ]] && continue
+        "--screen-bins-x 16" "--screen-bins off" "--order morton" \
+        "--order morton --occlusion-culling off"; do
+        [[ $scene == random:6000000* && $variant == --screen-bins* ]] && continue
         # shellcheck disable=SC2086  # the arguments are split on purpose
         "$B/bench/bench_render" --particles $scene $variant |
           sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
