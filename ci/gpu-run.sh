@@ -42,6 +42,22 @@ if [ -n "$cmake_here" ] && [ ! -x "$cmake_here" ] && command -v cmake >/dev/null
   mkdir -p "$(dirname "$cmake_here")" && ln -sf "$(command -v cmake)" "$cmake_here" ||
     echo "cannot link $cmake_here to this cmake"
 fi
+# ALT_BENCH: another build's bench_render (an experiment's branch, or an older commit to tell a
+# regression from a slower card), alternated ROUNDS times with this build's on the scenes given,
+# each line tagged with the build it came from.
+alternate_builds() {
+  [ -n "${ALT_BENCH:-}" ] || return 0
+  for round in $(seq "${ROUNDS:-2}"); do
+    for args in "$@"; do
+      for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
+        tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
+        # shellcheck disable=SC2086  # the arguments are split on purpose
+        "$bench" --particles $args --repeat 5 | sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" |
+          tee -a "$out/bench_alt.jsonl"
+      done
+    done
+  done
+}
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
   quick_tests=${QUICK_TESTS:-Executor|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion}
@@ -58,15 +74,6 @@ if [[ $stages == *" quick-demo "* ]]; then
     "$B/apps/vkinsitu" --backend cuda --pipeline ggg | tee "$out/demo_overhead_ranks.md"
 fi
 if [[ $stages == *" quick-render "* ]]; then
-  if [ -n "${ALT_BENCH:-}" ]; then
-    for round in $(seq "${ROUNDS:-2}"); do
-      for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
-        tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
-        "$bench" --particles random:100000000 --size 4096x4096 --repeat 5 |
-          sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" | tee -a "$out/bench_alt.jsonl"
-      done
-    done
-  fi
   # Occlusion culling at 6M @1024² and 100M @4096²: the default (culled, survivors listed on a
   # GPU), without it, and the workgroup gather; at 100M also the list with 16 bins across (the
   # fourth session's fastest binning of this scene), without bins, and in Morton order (a DEM
@@ -84,6 +91,7 @@ if [[ $stages == *" quick-render "* ]]; then
       done
     done
   done
+  alternate_builds "random:100000000 --size 4096x4096"
 fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
@@ -126,20 +134,7 @@ if [[ $stages == *" render "* ]]; then
 fi
 if [[ $stages == *" render-short "* ]]; then
   echo "== renderer table, the target rows and the newest variants only (a short call)"
-  # ALT_BENCH: an experiment's bench_render (built from another branch), alternated with this
-  # build's on the target rows, each line tagged with the build it came from.
-  if [ -n "${ALT_BENCH:-}" ]; then
-    for round in $(seq "${ROUNDS:-2}"); do
-      for args in "random:100000000 --size 4096x4096" "random:6000000"; do
-        for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
-          tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
-          # shellcheck disable=SC2086  # the arguments are split on purpose
-          "$bench" --particles $args --repeat 5 | sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" |
-            tee -a "$out/bench_alt.jsonl"
-        done
-      done
-    done
-  fi
+  alternate_builds "random:100000000 --size 4096x4096" "random:6000000"
   # Deferred shading is the default (auto): the "off" rows are the comparison.
   # The newest variant first, beside the defaults of the same run.
   for args in "random:100000000 --size 4096x4096" \
