@@ -104,7 +104,7 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
   SortLastFrame out;
   Frame& frame = out.frame;
   const bool root = transport.rank() == options.composite.root;
-  const bool decode_here = !options.composite.gather || root;
+  const bool decode_here = options.decode && (!options.composite.gather || root);
   // Kept at its size, so resolve's resize neither zero-fills nor faults it in: the readback
   // then overwrites every pixel. A rank that decodes no colour has none.
   frame.rgba = std::move(rgba_storage);

@@ -36,6 +36,9 @@ struct SortLastOptions {
   // Later: the decoded RGBA stays on the device for the caller (ComputeRasterizer::read_rgba),
   // and the frame's rgba is empty. A rank's own choice, not agreed.
   Readback rgba_readback = Readback::Now;
+  // False: this rank decodes none of the composited image (no resolve, no readback; the frame
+  // holds no pixels), for a rank whose image nobody reads. A rank's own choice, not agreed.
+  bool decode = true;
 };
 
 struct RankReport {  // what one rank did, for the root's statistics

@@ -299,7 +299,9 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   const bool writes = t.rank() == settings_.sort_last.composite.root && !settings_.output.empty();
   composite::SortLastOptions options = settings_.sort_last;
   if (cuda_compositor_.run) options.compositor = cuda_compositor_;
-  // Pixels nobody writes are not read back; the background writer reads its own off the device.
+  // Pixels nobody writes are neither decoded nor read back; the background writer reads its
+  // own off the device.
+  options.decode = writes;
   if (writer_ || !writes) options.rgba_readback = Readback::Later;
   composite::Transport& messages = gpu_transport_ ? *gpu_transport_ : t;
   const auto rgba_storage = [&] {

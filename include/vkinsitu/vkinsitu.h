@@ -101,7 +101,7 @@ typedef struct vki_config {
   vki_codec codec;
   vki_pipeline pipeline;
   /* PNG written by rank 0 at every rendered step; "{step}" or "{step:06}" (zero-padded to 6)
-   * is replaced by the step. Empty: render and composite, write nothing. */
+   * is replaced by the step. Empty: render and composite (no image is decoded), write nothing. */
   char output[VKI_PATH_MAX];
   uint32_t every;  /* vki_visualize renders when step % every == 0; at least 1 */
   char device[64]; /* "auto", "gpu", "cpu" or a device index (see `vkinsitu info`) */

@@ -164,5 +164,32 @@ TEST_F(SortLast, MoreRanksThanRowsWork) {
   }
 }
 
+// A rank whose image nobody reads (an in situ frame without an output file) composites but
+// decodes nothing; the keys it leaves are still the composite.
+TEST_F(SortLast, ARankThatDecodesNothingStillComposites) {
+  Particles all = random_particles(300, 9);
+  FrameRequest request = make_request(all);
+  SortLastOptions options;
+  options.decode = false;
+  for (bool ids : {true, false}) {
+    request.want_ids = ids;
+    const Frame single = ComputeRasterizer(context()).render(all, request);
+    run_local_ranks(3, [&](Transport& t) {
+      ComputeRasterizer rasterizer(context());
+      Particles share = take_share(all, Partition::SlabX, t.rank(), 3);
+      SortLastFrame out = render_sort_last(t, context(), rasterizer, share, request, options);
+      EXPECT_TRUE(out.frame.rgba.empty() && out.frame.depth.empty() && out.frame.ids.empty());
+      EXPECT_FALSE(out.frame.timings.resolve_ms.has_value()) << "rank " << t.rank();
+      EXPECT_EQ(out.totals.input, all.size());
+      // Without IDs the colour keys stay in the key buffer: decoding them now gives the image.
+      if (t.rank() == 0 && !ids) {
+        rasterizer.resolve(request, out.frame, Readback::Now);
+        EXPECT_EQ(out.frame.rgba, single.rgba);
+        EXPECT_EQ(out.frame.depth, single.depth);
+      }
+    });
+  }
+}
+
 }  // namespace
 }  // namespace vki::test
