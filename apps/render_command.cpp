@@ -69,6 +69,7 @@ int run_render(const RenderFlags& f) {
   Clock::time_point load_start = Clock::now();
   Particles particles = load_input(f.particles, f.scalar_column);
   double load_ms = ms_since(load_start);
+  const nlohmann::json float32_input = float32_report(particles, f.particles);
   FrameRequest request = make_request(f, particles, particle_bounds(particles));
 
   vk::Context context(vk::ContextOptions{f.device});
@@ -79,10 +80,11 @@ int run_render(const RenderFlags& f) {
                                                       << " message(s); see above");
   double encode_ms = write_outputs(f.out, f.depth_out, f.id_out, frame);
   double total_ms = ms_since(start);
-  if (f.json)
-    std::cout << frame_json(f.out, frame, context.info(), load_ms, encode_ms, total_ms).dump(2)
-              << "\n";
-  else
+  if (f.json) {
+    nlohmann::json j = frame_json(f.out, frame, context.info(), load_ms, encode_ms, total_ms);
+    j["float32_input"] = float32_input;
+    std::cout << j.dump(2) << "\n";
+  } else
     print_summary(f, frame, context.info(), load_ms, encode_ms, total_ms);
   return 0;
 }

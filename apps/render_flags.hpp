@@ -60,6 +60,10 @@ double write_outputs(const std::string& out, const std::string& depth_out,
                      const std::string& id_out, const Frame& frame, uint32_t row_begin = 0,
                      uint32_t rows = 0);
 
+// Warns on stderr when float32 input lost position precision (io/float32_precision.hpp) and
+// returns the --json entry saying by how much: null for float64 input.
+nlohmann::json float32_report(const Particles& particles, const std::string& spec);
+
 nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::DeviceInfo& device,
                           double load_ms, double encode_ms, double total_ms);
 void print_summary(const RenderFlags& f, const Frame& frame, const vk::DeviceInfo& device,

@@ -3,6 +3,7 @@
 
 #include "apps/render_flags.hpp"
 #include "io/atomic_file.hpp"
+#include "io/float32_precision.hpp"
 #include "io/npy.hpp"
 #include "io/particle_source.hpp"
 #include "io/png_writer.hpp"
@@ -97,6 +98,17 @@ double write_outputs(const std::string& out, const std::string& depth_out,
   if (!id_out.empty()) write_npy_i64(files, id_out, frame.ids.data() + first, rows, frame.width);
   files.commit();
   return ms_since(start);
+}
+
+nlohmann::json float32_report(const Particles& particles, const std::string& spec) {
+  const std::optional<Float32Precision> p = float32_precision(particles);
+  if (!p) return nullptr;
+  if (p->degraded()) std::fprintf(stderr, "%s\n", float32_warning(*p, spec).c_str());
+  return {{"largest_coordinate", p->largest_coordinate},
+          {"position_step", p->position_step},
+          {"mean_radius", p->mean_radius},
+          {"step_per_radius", p->step_per_radius()},
+          {"degraded", p->degraded()}};
 }
 
 nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::DeviceInfo& device,

@@ -57,6 +57,18 @@ Bounds global_bounds(Transport& transport, const Particles& mine) {
   return all;
 }
 
+// The float32 report of the rank whose rounding is the coarsest against its spheres: what the
+// image lost is bounded by the worst share (each rank warned of its own already).
+nlohmann::json worst_float32_report(Transport& transport, const nlohmann::json& mine) {
+  nlohmann::json worst = nullptr;
+  for (const std::string& text : transport.all_gather(mine.dump())) {
+    nlohmann::json r = nlohmann::json::parse(text);
+    if (!r.is_null() && (worst.is_null() || r["step_per_radius"] > worst["step_per_radius"]))
+      worst = r;
+  }
+  return worst;
+}
+
 // `--color-by auto` decided once for all ranks: scalar only if every rank that holds particles
 // has a scalar (ranks with none abstain), so ranks cannot colour the same scene differently.
 std::string agree_color_by(Transport& transport, const std::string& flag, const Particles& mine) {
@@ -198,6 +210,8 @@ int run(Transport& t, const RenderFlags& f) {
   collectively(t, "reading --particles",
                [&] { loaded = load_input(replace_rank(f.particles, rank), f.scalar_column); });
   double load_ms = ms_since(load_start);
+  const nlohmann::json float32_input =
+      worst_float32_report(t, float32_report(loaded, replace_rank(f.particles, rank)));
   Bounds bounds = global_bounds(t, loaded);
   FrameRequest request;
   RenderFlags resolved = f;
@@ -282,6 +296,7 @@ int run(Transport& t, const RenderFlags& f) {
   double total_ms = ms_since(start);
   if (f.json) {
     nlohmann::json j = frame_json(out_path, summary, context->info(), load_ms, encode_ms, total_ms);
+    j["float32_input"] = float32_input;
     j["composite"] = composite_json(out, f, pipeline, ranks);
     std::cout << j.dump(2) << "\n";
   } else {

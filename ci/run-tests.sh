@@ -24,7 +24,9 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVKINSITU_SANITIZE=O
   -DVKINSITU_CUDA=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 # Left out under the sanitizers: tests that drive subprocesses through mpirun (LeakSanitizer
-# flags OpenMPI's own allocations), the CLI test (it runs the tool as a subprocess), and the
-# out-of-tree install test (a sanitized library cannot link into an unsanitized example).
+# flags OpenMPI's own allocations), the CLI test (it runs the tool as a subprocess), the
+# out-of-tree install test (a sanitized library cannot link into an unsanitized example), and
+# bench_accuracy's quick run (a benchmark's rows; the renderer and reference code it drives are
+# the sanitized tests' own).
 ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
-  -E '^(cli|cli_bad_input|mpi_render|mpi_faults|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'
+  -E '^(cli|cli_bad_input|bench_accuracy_quick|mpi_render|mpi_faults|dem_mpi.*|demo_mpi.*|insitu_mpi.*|insitu_install_out_of_tree)$'

@@ -2,6 +2,7 @@
 add_library(vkinsitu_io STATIC
   atomic_file.cpp
   csv_reader.cpp
+  float32_precision.cpp
   generators.cpp
   lammps_reader.cpp
   npy.cpp
@@ -9,6 +10,7 @@ add_library(vkinsitu_io STATIC
   particle_source.cpp
   png_encoder.cpp
   png_writer.cpp
+  reserve_particles.cpp
   spatial_order.cpp
   text_fields.cpp
 )

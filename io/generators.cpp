@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "io/reserve_particles.hpp"
 #include "util/error.hpp"
 
 namespace vki {
@@ -37,8 +38,7 @@ Particles make_particles(std::size_t n, const std::string& source) {
       source << ": " << n << " particles is more than the limit of " << kMaxGeneratedParticles);
   Particles particles;
   particles.source = source;
-  particles.spheres.reserve(n);
-  particles.scalar.reserve(n);
+  reserve_particles(particles, n, true, source);
   return particles;
 }
 

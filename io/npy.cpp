@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/reserve_particles.hpp"
 #include "io/text_fields.hpp"
 #include "util/error.hpp"
 
@@ -165,8 +166,7 @@ void read_rows(std::ifstream& in, std::uint64_t rows, std::size_t cols, const st
                Particles& out) {
   constexpr std::uint64_t kChunkRows = 1 << 16;
   std::vector<T> chunk(std::min(rows, kChunkRows) * cols);
-  out.spheres.reserve(rows);
-  if (cols == 5) out.scalar.reserve(rows);
+  reserve_particles(out, rows, cols == 5, path);
   for (std::uint64_t done = 0; done < rows;) {
     const std::size_t n = std::min(rows - done, kChunkRows);
     in.read(reinterpret_cast<char*>(chunk.data()),

@@ -3,6 +3,7 @@
 // the particle's index in the input order (which ID images report).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -13,6 +14,13 @@ namespace vki {
 struct Sphere {
   double x, y, z, radius;
 };
+
+// What the renderers draw: a finite center and a finite positive radius; the rest is skipped
+// and counted.
+inline bool drawable(const Sphere& s) {
+  return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
+         std::isfinite(s.radius) && s.radius > 0;
+}
 
 struct Particles {
   std::vector<Sphere> spheres;

@@ -18,25 +18,20 @@ uint64_t spread_bits(uint64_t v) {
   return v;
 }
 
-bool valid(const Sphere& s) {
-  return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
-         std::isfinite(s.radius) && s.radius > 0;
-}
-
 }  // namespace
 
 void sort_morton(Particles& particles) {
   const size_t n = particles.size();
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (const Sphere& s : particles.spheres) {
-    if (!valid(s)) continue;
+    if (!drawable(s)) continue;
     const double c[3] = {s.x, s.y, s.z};
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
   }
   std::vector<uint64_t> code(n);
   for (size_t i = 0; i < n; ++i) {
     const Sphere& s = particles.spheres[i];
-    if (!valid(s)) {
+    if (!drawable(s)) {
       code[i] = UINT64_MAX;
       continue;
     }

@@ -41,9 +41,7 @@ CameraBasis camera_basis(const Camera& camera, uint32_t width, uint32_t height) 
 Bounds particle_bounds(const Particles& particles) {
   Bounds b;
   for (const Sphere& s : particles.spheres) {
-    if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
-          std::isfinite(s.radius) && s.radius > 0))
-      continue;
+    if (!drawable(s)) continue;
     glm::dvec3 lo(s.x - s.radius, s.y - s.radius, s.z - s.radius);
     glm::dvec3 hi(s.x + s.radius, s.y + s.radius, s.z + s.radius);
     b.lo = b.empty ? lo : glm::min(b.lo, lo);

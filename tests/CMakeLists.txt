@@ -36,6 +36,7 @@ vkinsitu_vulkan_test(test_graphics_renderer render/test_graphics_renderer.cpp)
 vkinsitu_vulkan_test(test_quality render/test_quality.cpp)
 vkinsitu_vulkan_test(test_binned_reference render/test_binned_reference.cpp)
 
+add_subdirectory(bench)
 add_subdirectory(io)
 add_subdirectory(composite)
 add_subdirectory(cli)

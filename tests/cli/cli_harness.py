@@ -57,6 +57,8 @@ INPUTS = {
                                                0.8, 0.8, 0.8, 0.1)),
     "good5.npy": npy_bytes("<f8", (2, 5), f64(0.2, 0.2, 0.2, 0.1, 1.0, 0.8, 0.8, 0.8, 0.1, 2.0),
                            version=(2, 0)),
+    # float32 10^6 from the origin, where its values lie 1/16 apart: 6 times these radii.
+    "far4.npy": npy_bytes("<f4", (2, 4), f32(1e6, 1e6, 1e6, 0.01, 1e6 + 1, 1e6, 1e6, 0.01)),
     "shape3.npy": npy_bytes("<f4", (2, 3), f32(0, 0, 0, 1, 1, 1)),
     "shape1d.npy": npy_bytes("<f4", (8,), f32(*range(8))),
     "int32.npy": npy_bytes("<i4", (2, 4), struct.pack("<8i", *range(8))),

@@ -103,6 +103,33 @@ class GoodRunTest(CliTestCase):
         self.assertEqual(c["culled"] + c["in_view"] + c["skipped"], c["input"])
         self.assertEqual(out["image"]["width"], 64)
         self.assertEqual(out["image"]["height"], 48)
+        for key in ["large_footprint", "splats", "occluded"]:
+            self.assertIsInstance(out["particles"][key], int, key)
+        for key in ["screen_binned", "occlusion_culled", "shared_tiles", "deferred_shading"]:
+            self.assertIsInstance(out[key], bool, key)
+        self.assertIsNone(out["float32_input"])  # generated particles are float64
+
+    def test_float32_far_from_the_origin_is_reported(self):
+        p = self.assert_good(render("far4.npy", "--json", outs=["--out", "o.png"]), ["o.png"])
+        r = json.loads(p.stdout)["float32_input"]
+        self.assertEqual(r["position_step"], 0.0625)
+        self.assertAlmostEqual(r["step_per_radius"], 6.25, places=5)
+        self.assertTrue(r["degraded"])
+        for word in ["warning", "far4.npy", "float32", "0.0625", "float64"]:
+            self.assertIn(word, p.stderr)
+        # Without --json the warning is the same.
+        p = self.run_tool(render("far4.npy", outs=["--out", "p.png"]))
+        self.assertEqual(p.returncode, 0, self.describe([], p))
+        self.assertIn("warning", p.stderr)
+
+    def test_float32_near_the_origin_is_not_flagged(self):
+        p = self.assert_good(render("good4.npy", "--json", outs=["--out", "o.png"]), ["o.png"])
+        r = json.loads(p.stdout)["float32_input"]
+        self.assertFalse(r["degraded"])
+        self.assertLess(r["step_per_radius"], 1e-5)
+        self.assertNotIn("warning", p.stderr)
+        p = self.assert_good(render("good5.npy", "--json", outs=["--out", "d.png"]), ["o.png", "d.png"])
+        self.assertIsNone(json.loads(p.stdout)["float32_input"])
 
     def test_csv_invalid_rows_are_skipped(self):
         args = ["render", "--particles", "skipped.csv", "--out", "img.png", "--size", "32x24",

@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_executable(test_io
   test_csv.cpp
+  test_float32_precision.cpp
   test_generators.cpp
   test_lammps.cpp
   test_npy.cpp

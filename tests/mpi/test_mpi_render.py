@@ -28,7 +28,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from mpi_harness import (ALL_OUTS, OUT_FILES, MpiTestCase, csv_rows, main,  # noqa: E402
-                         render_args, write_csv)
+                         render_args, write_csv, write_npy)
 from file_formats import parse_npy, parse_png, read_bytes, read_npy, read_png, tree  # noqa: E402
 
 STRATEGIES = ["direct-send", "binary-tree", "binary-swap", "radix-k"]
@@ -346,6 +346,23 @@ class PerRankFilesTest(MpiTestCase):
         self.check_union([csv_rows(150, 51), [], csv_rows(150, 53)],
                          ["--strategy", "direct-send", "--codec", "sparse", "--scalar-column",
                           "mass"])
+
+    def test_float32_report_is_the_coarsest_ranks(self):
+        # Rank 0's float32 spheres lie near the origin, rank 1's 10^6 away (a step of 1/16,
+        # 2.5 times their radius): rank 1 warns, and the JSON reports its rounding.
+        os.mkdir(self.path("in"))
+        write_npy(self.path("in", "part_0.npy"), [r[:4] for r in csv_rows(50, 61)])
+        write_npy(self.path("in", "part_1.npy"),
+                  [(1e6 + r[0], 1e6 + r[1], 1e6 + r[2], 0.025) for r in csv_rows(50, 62)])
+        d = tempfile.mkdtemp(dir=self.dir, prefix="float32-")
+        r = self.mpirun(2, render_args(self.path("in", "part_{rank}.npy"), "32x24",
+                                       [("--out", "o.png")], ["--json"]), cwd=d)
+        self.assert_ok(r, d, ["o.png"])
+        report = json.loads(r.stdout)["float32_input"]
+        self.assertEqual(report["position_step"], 0.0625, r.stdout)
+        self.assertTrue(report["degraded"], r.stdout)
+        self.assertIn("part_1.npy", r.stderr, r.describe())
+        self.assertNotIn("part_0.npy", r.stderr, r.describe())
 
 
 # ---------------------------------------------------------------------------------------------

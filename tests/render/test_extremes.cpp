@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "io/float32_precision.hpp"
 #include "io/generators.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "tests/reference/ray_caster.hpp"
@@ -115,6 +116,11 @@ TEST_F(ExtremesTest, Float32InputFarFromTheOriginDegradationIsReported) {
   std::printf("float32 input at 1e6: id mismatch vs untranslated double render %.3f%%\n",
               100 * mismatch);
   RecordProperty("float32_1e6_id_mismatch_percent", std::to_string(100 * mismatch));
+  // The tool tells the user (stderr and --json, test_cli.py): the rounding is flagged.
+  std::optional<Float32Precision> precision = float32_precision(q);
+  ASSERT_TRUE(precision.has_value());
+  EXPECT_TRUE(precision->degraded()) << precision->step_per_radius();
+  EXPECT_GT(mismatch, 0.001) << "float32 at 1e6 no longer degrades: revisit the warning's rule";
   EXPECT_GT(drawn_pixels(f), 0u) << "the float32 image is empty";
   for (int64_t id : f.ids)
     ASSERT_TRUE(id == -1 || (id >= 0 && id < int64_t(q.size()))) << "garbage id " << id;
@@ -268,6 +274,22 @@ TEST_F(ExtremesTest, EverythingBehindTheCameraIsCulled) {
   for (float d : f.depth) ASSERT_TRUE(std::isinf(d) && d > 0);
 }
 
+TEST_F(ExtremesTest, SpheresBesideTheViewAreCulled) {
+  // In front of the eye, but past the left, right, top and bottom edges of a 40 degree view at
+  // distance 1 (tan 20 deg = 0.364, 0.364 * 4/3 across): culled and counted, before any pixel.
+  Particles p;
+  const double sides[5][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}, {1, 1}};
+  for (const auto& side : sides)
+    p.spheres.push_back({0.5 + 0.6 * side[0], 0.5 + 0.6 * side[1], -0.5, 0.05});
+  p.spheres.push_back({0.5, 0.5, -0.5, 0.05});  // the one in view
+  FrameRequest r = axis_request({0.5, 0.5, -0.5}, 1, 64, 48);
+  Frame f = ComputeRasterizer(context()).render(p, r);
+  EXPECT_EQ(f.counts.culled, 5u);
+  EXPECT_EQ(f.counts.in_view(), 1u);
+  for (int64_t id : f.ids) ASSERT_TRUE(id == -1 || id == 5) << id;
+  expect_matches_reference("beside_the_view", f, p, r);
+}
+
 // --- 4. Bad values mixed in -------------------------------------------------------------------
 
 TEST_F(ExtremesTest, InvalidValuesAreSkippedAndLeaveTheImageUnchanged) {
@@ -340,6 +362,32 @@ TEST_F(ExtremesTest, TinyImagesMatchReference) {
       EXPECT_EQ(f.ids, ref.ids) << name;  // < 0.1% of at most 3 pixels: exact
       expect_matches_reference(name, f, p, r);
     }
+  }
+}
+
+TEST_F(ExtremesTest, LongestImagesMatchReference) {
+  // The CLI's largest dimension (65536, util/parse.cpp) along one axis, one or two pixels along
+  // the other: a row of 200 spheres along the long axis, seen with the field of view that spans
+  // it (a vertical one of 0.001 degrees for the wide images), so that every pixel row is a ray
+  // fan a few 10^-5 of the scene high.
+  struct Size {
+    uint32_t w, h;
+  };
+  for (Size s : {Size{65536, 1}, Size{1, 65536}, Size{65536, 2}}) {
+    const bool wide = s.w > s.h;
+    Particles p;
+    for (int i = 0; i < 200; ++i) {
+      const double along = (i + 0.5) / 200;
+      p.spheres.push_back({wide ? along : 0.5, wide ? 0.5 : along, 0.5, 0.003});
+    }
+    const double tan_y = wide ? 0.6 * s.h / s.w : 0.6;
+    FrameRequest r =
+        axis_request({0.5, 0.5, 0.5}, 1, s.w, s.h, 2 * std::atan(tan_y) * 180 / std::acos(-1.0));
+    Frame f = ComputeRasterizer(context()).render(p, r);
+    std::string name = "size_" + std::to_string(s.w) + "x" + std::to_string(s.h);
+    ASSERT_EQ(f.ids.size(), size_t{s.w} * s.h) << name;
+    EXPECT_GT(drawn_pixels(f), f.ids.size() / 2) << name;  // 200 spheres of ~330 pixels each
+    expect_matches_reference(name, f, p, r);               // IDs differ in < 0.1% of the pixels
   }
 }
 

@@ -193,6 +193,19 @@ TEST_F(GraphicsRendererTest, EmptySceneIsBackground) {
   for (float d : f.depth) ASSERT_TRUE(std::isinf(d));
 }
 
+TEST_F(GraphicsRendererTest, RepeatedRendersAreBitIdentical) {
+  // Coincident spheres too: their depth ties are broken by the key's payload, not by the order
+  // in which fragments arrive.
+  Particles p = random_particles(5000, 12);
+  for (int i = 0; i < 50; ++i) p.spheres[i] = p.spheres[0];
+  FrameRequest r = full_request(p, 96, 64, View::Iso);
+  Frame a = render_with(Renderer::Graphics, p, r);
+  Frame b = render_with(Renderer::Graphics, p, r);
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0);
+}
+
 TEST_F(GraphicsRendererTest, InvalidParticlesAreSkippedAndCounted) {
   Particles p = random_particles(300, 5);
   FrameRequest r = full_request(p, 64, 64, View::Iso);

@@ -82,6 +82,34 @@ TEST_F(QualityTest, EverySphereSplattedMatchesTheReferenceModel) {
   expect_matches_reference("fast_all_splats", f, p, r);
 }
 
+TEST_F(QualityTest, DefaultThresholdIsAQuarterPixel) {
+  // One sphere at the view's center, 2.5 in front of the eye, 64 pixels over a 40 degree field:
+  // 64 / (2 * 2.5 * tan 20 deg) = 35.2 pixels a unit, so these radii project to 0.2 and 0.3 px.
+  const double pixels_a_unit = 64 / (2 * 2.5 * std::tan(20 * std::acos(-1.0) / 180));
+  for (double projected : {0.2, 0.3}) {
+    Particles p;
+    p.spheres.push_back({0.5, 0.5, 0.5, projected / pixels_a_unit});
+    FrameRequest r;
+    r.width = r.height = 64;
+    r.camera = {{0.5, 0.5, 3.0}, {0.5, 0.5, 0.5}, {0, 1, 0}, 40};
+    r.want_ids = true;
+    r.quality = Quality::Fast;  // splat_below_px left at its default
+    Frame f = ComputeRasterizer(context()).render(p, r);
+    EXPECT_EQ(f.counts.splats, projected < 0.25 ? 1u : 0u) << projected << " px";
+  }
+}
+
+TEST_F(QualityTest, FastQualityIsDeterministic) {
+  Particles p = random_particles(20000, 8);
+  FrameRequest r = fast(full_request(p, 200, 150), 2);
+  Frame a = ComputeRasterizer(context()).render(p, r);
+  Frame b = ComputeRasterizer(context()).render(p, r);
+  EXPECT_GT(a.counts.splats, 0u);
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0);
+}
+
 TEST_F(QualityTest, BadThresholdIsRefused) {
   Particles p = lattice_particles(2, 2, 2);
   for (double bad : {-1.0, std::nan(""), double(INFINITY)}) {

@@ -1,0 +1,32 @@
+// What float32 input costs in position: float32 values near a coordinate c lie 2^(e - 23) apart
+// (e the binary exponent of c), so far from the origin every center was rounded by up to half
+// that step on each axis before vkinsitu widened it to double. Where the step is no longer small
+// against the spheres, the image changes (the float32 scene 10^6 from the origin of
+// test_extremes differs from the float64 one in ~23% of its ID pixels), and the tool says so
+// rather than render it silently.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "io/particles.hpp"
+
+namespace vki {
+
+struct Float32Precision {
+  double largest_coordinate = 0;  // the largest |x|, |y| or |z| of a drawable sphere
+  double position_step = 0;       // float32 spacing there
+  double mean_radius = 0;         // of the drawable spheres
+  // The step against the mean radius: above 1% the rounding visibly moves sphere edges
+  // (`degraded`), and the remedy is float64 input or coordinates nearer the origin.
+  double step_per_radius() const { return position_step / mean_radius; }
+  bool degraded() const { return step_per_radius() > 0.01; }
+};
+
+// nullopt unless the input was float32 and holds a drawable sphere.
+std::optional<Float32Precision> float32_precision(const Particles& particles);
+
+// One line for stderr, naming the numbers and the remedy.
+std::string float32_warning(const Float32Precision& p, const std::string& source);
+
+}  // namespace vki
