@@ -69,7 +69,11 @@ TEST_F(ComputeRasterizerTest, CloseCameraWithSpheresAroundTheEye) {
   s.request.camera.target = {0.9, 0.9, 0.6};
   s.request.camera.fov_y_deg = 75;
   s.request.style.color_by = ColorBy::Id;
-  check_scene(s);
+  const Frame f = check_scene(s);
+  // At the default threshold (1024 pixels a box) the near spheres take the large pass, the rest
+  // stay on the one-thread path.
+  EXPECT_GT(f.counts.large, 0u);
+  EXPECT_LT(f.counts.large, f.counts.in_view());
 }
 
 TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {

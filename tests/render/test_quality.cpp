@@ -110,6 +110,28 @@ TEST_F(QualityTest, FastQualityIsDeterministic) {
   EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0);
 }
 
+TEST_F(QualityTest, SpheresCrossingTheEyePlaneAreNeverSplats) {
+  // The rule splats only spheres entirely in front of the eye (z > r): where z <= r the
+  // projected radius r / z is meaningless (negative behind the plane), so with a threshold no
+  // other sphere escapes, these four are still ray cast exactly, as in exact quality.
+  FrameRequest r;
+  r.width = 120;
+  r.height = 90;
+  r.camera = {{0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 100};
+  r.want_rgba = r.want_depth = r.want_ids = true;
+  Particles p;
+  p.spheres.push_back({0.5, 0.0, -0.1, 0.3});
+  p.spheres.push_back({-0.4, 0.3, -0.05, 0.45});
+  p.spheres.push_back({0.0, -0.5, 0.1, 0.45});  // center behind the eye plane
+  p.spheres.push_back({-0.3, -0.3, -0.2, 0.35});
+  Frame exact = ComputeRasterizer(context()).render(p, r);
+  Frame f = ComputeRasterizer(context()).render(p, fast(r, 1e6));
+  EXPECT_EQ(f.counts.splats, 0u);
+  EXPECT_EQ(f.counts.in_view(), 4u);
+  EXPECT_EQ(f.ids, exact.ids);
+  EXPECT_EQ(f.rgba, exact.rgba);
+}
+
 TEST_F(QualityTest, BadThresholdIsRefused) {
   Particles p = lattice_particles(2, 2, 2);
   for (double bad : {-1.0, std::nan(""), double(INFINITY)}) {
