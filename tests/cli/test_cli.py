@@ -128,7 +128,8 @@ class GoodRunTest(CliTestCase):
         self.assertFalse(r["degraded"])
         self.assertLess(r["step_per_radius"], 1e-5)
         self.assertNotIn("warning", p.stderr)
-        p = self.assert_good(render("good5.npy", "--json", outs=["--out", "d.png"]), ["o.png", "d.png"])
+        p = self.assert_good(render("good5.npy", "--json", outs=["--out", "d.png"]),
+                             ["o.png", "d.png"])
         self.assertIsNone(json.loads(p.stdout)["float32_input"])
 
     def test_csv_invalid_rows_are_skipped(self):
@@ -195,9 +196,14 @@ class GoodRunTest(CliTestCase):
 
     def test_no_particles(self):
         args = ["render", "--particles", "random:0", "--out", "o.png", "--size", "8x8",
-                "--json"]
-        p = self.assert_good(args, ["o.png"])
+                "--id-out", "i.npy", "--depth-out", "d.npy", "--json"]
+        p = self.assert_good(args, ["d.npy", "i.npy", "o.png"])
         self.assertEqual(json.loads(p.stdout)["particles"]["input"], 0)
+        # The background image: no particle, infinitely far, in every pixel.
+        _, offset, data = read_npy(self.path("i.npy"))
+        self.assertEqual(set(struct.unpack("<64q", data[offset:])), {-1})
+        _, offset, data = read_npy(self.path("d.npy"))
+        self.assertTrue(all(math.isinf(d) and d > 0 for d in struct.unpack("<64f", data[offset:])))
 
     def test_overwrites_existing_output(self):
         with open(self.path("o.png"), "wb") as f:

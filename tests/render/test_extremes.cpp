@@ -80,22 +80,44 @@ class ExtremesTest : public ValidatedTest {};
 // --- 1. Far from the origin -------------------------------------------------------------------
 
 TEST_F(ExtremesTest, FarFromTheOriginMatchesTheUntranslatedRender) {
+  // Both renderers, and fast quality with a threshold that splats some of the spheres: the eye
+  // rebase happens before either renderer or the splat rule sees a position.
   const uint32_t w = 128, h = 96;
   Particles p = random_particles(2000, 4);
-  FrameRequest base_request = full_request(p, w, h);
-  Frame base = render_and_compare("far_0", p, base_request);
-  ASSERT_GT(drawn_pixels(base), base.ids.size() / 10);
-  for (double t : {1e4, 1e6, 1e8}) {
-    const glm::dvec3 offset = glm::dvec3(1.0, 0.93, 1.07) * t;
-    Particles q = translated(p, offset);
-    FrameRequest r = base_request;
-    r.camera = fit_view(View::Iso, particle_bounds(q), w, h);
-    char name[32];
-    std::snprintf(name, sizeof name, "far_%g", t);
-    Frame f = render_and_compare(name, q, r);
-    double mismatch = id_mismatch(f, base);
-    std::printf("%s: id mismatch vs untranslated %.5f%%\n", name, 100 * mismatch);
-    EXPECT_LT(mismatch, 1e-3) << name;
+  struct Mode {
+    const char* name;
+    Renderer renderer;
+    double splat_below_px;  // 0: exact quality
+  };
+  for (Mode mode : {Mode{"compute", Renderer::Compute, 0}, Mode{"graphics", Renderer::Graphics, 0},
+                    Mode{"fast", Renderer::Compute, 1.5}}) {
+    RasterOptions options;
+    options.renderer = mode.renderer;
+    auto request_for = [&](const Particles& scene) {
+      FrameRequest r = full_request(scene, w, h);
+      if (mode.splat_below_px > 0) {
+        r.quality = Quality::Fast;
+        r.splat_below_px = mode.splat_below_px;
+      }
+      return r;
+    };
+    Frame base = ComputeRasterizer(context(), options).render(p, request_for(p));
+    ASSERT_GT(drawn_pixels(base), base.ids.size() / 10) << mode.name;
+    if (mode.splat_below_px > 0) {
+      ASSERT_GT(base.counts.splats, 0u);
+    }
+    for (double t : {1e4, 1e6, 1e8}) {
+      Particles q = translated(p, glm::dvec3(1.0, 0.93, 1.07) * t);
+      FrameRequest r = request_for(q);
+      Frame f = ComputeRasterizer(context(), options).render(q, r);
+      char name[48];
+      std::snprintf(name, sizeof name, "far_%s_%g", mode.name, t);
+      if (mode.splat_below_px == 0) expect_matches_reference(name, f, q, r);
+      EXPECT_EQ(f.counts.splats, base.counts.splats) << name;
+      double mismatch = id_mismatch(f, base);
+      std::printf("%s: id mismatch vs untranslated %.5f%%\n", name, 100 * mismatch);
+      EXPECT_LT(mismatch, 1e-3) << name;
+    }
   }
 }
 
