@@ -69,7 +69,8 @@ int run_render(const RenderFlags& f) {
   Clock::time_point load_start = Clock::now();
   Particles particles = load_input(f.particles, f.scalar_column);
   double load_ms = ms_since(load_start);
-  const nlohmann::json float32_input = float32_report(particles, f.particles);
+  const std::optional<Float32Precision> float32 = float32_precision(particles);
+  warn_if_degraded(float32, f.particles);
   FrameRequest request = make_request(f, particles, particle_bounds(particles));
 
   vk::Context context(vk::ContextOptions{f.device});
@@ -82,7 +83,7 @@ int run_render(const RenderFlags& f) {
   double total_ms = ms_since(start);
   if (f.json) {
     nlohmann::json j = frame_json(f.out, frame, context.info(), load_ms, encode_ms, total_ms);
-    j["float32_input"] = float32_input;
+    j["float32_input"] = float32_json(float32);
     std::cout << j.dump(2) << "\n";
   } else
     print_summary(f, frame, context.info(), load_ms, encode_ms, total_ms);

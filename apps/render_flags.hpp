@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "io/float32_precision.hpp"
 #include "io/particles.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "render/frame.hpp"
@@ -60,9 +61,10 @@ double write_outputs(const std::string& out, const std::string& depth_out,
                      const std::string& id_out, const Frame& frame, uint32_t row_begin = 0,
                      uint32_t rows = 0);
 
-// Warns on stderr when float32 input lost position precision (io/float32_precision.hpp) and
-// returns the --json entry saying by how much: null for float64 input.
-nlohmann::json float32_report(const Particles& particles, const std::string& spec);
+// Float32 input's position rounding (io/float32_precision.hpp): a warning on stderr where it
+// degrades the image, and the --json entry saying by how much (null for float64 input).
+void warn_if_degraded(const std::optional<Float32Precision>& p, const std::string& spec);
+nlohmann::json float32_json(const std::optional<Float32Precision>& p);
 
 nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::DeviceInfo& device,
                           double load_ms, double encode_ms, double total_ms);

@@ -3,7 +3,6 @@
 
 #include "apps/render_flags.hpp"
 #include "io/atomic_file.hpp"
-#include "io/float32_precision.hpp"
 #include "io/npy.hpp"
 #include "io/particle_source.hpp"
 #include "io/png_writer.hpp"
@@ -100,10 +99,12 @@ double write_outputs(const std::string& out, const std::string& depth_out,
   return ms_since(start);
 }
 
-nlohmann::json float32_report(const Particles& particles, const std::string& spec) {
-  const std::optional<Float32Precision> p = float32_precision(particles);
+void warn_if_degraded(const std::optional<Float32Precision>& p, const std::string& spec) {
+  if (p && p->degraded()) std::fprintf(stderr, "%s\n", float32_warning(*p, spec).c_str());
+}
+
+nlohmann::json float32_json(const std::optional<Float32Precision>& p) {
   if (!p) return nullptr;
-  if (p->degraded()) std::fprintf(stderr, "%s\n", float32_warning(*p, spec).c_str());
   return {{"largest_coordinate", p->largest_coordinate},
           {"position_step", p->position_step},
           {"mean_radius", p->mean_radius},

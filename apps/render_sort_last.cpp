@@ -57,16 +57,25 @@ Bounds global_bounds(Transport& transport, const Particles& mine) {
   return all;
 }
 
-// The float32 report of the rank whose rounding is the coarsest against its spheres: what the
-// image lost is bounded by the worst share (each rank warned of its own already).
-nlohmann::json worst_float32_report(Transport& transport, const nlohmann::json& mine) {
-  nlohmann::json worst = nullptr;
-  for (const std::string& text : transport.all_gather(mine.dump())) {
-    nlohmann::json r = nlohmann::json::parse(text);
-    if (!r.is_null() && (worst.is_null() || r["step_per_radius"] > worst["step_per_radius"]))
-      worst = r;
+// The float32 rounding of the rank whose step is the coarsest against its spheres, and that
+// rank: what the image lost is bounded by the worst share.
+std::pair<std::optional<Float32Precision>, int> coarsest_float32(
+    Transport& transport, const std::optional<Float32Precision>& mine) {
+  char text[100] = "none";
+  if (mine)
+    std::snprintf(text, sizeof text, "%a %a %a", mine->largest_coordinate, mine->position_step,
+                  mine->mean_radius);
+  std::optional<Float32Precision> worst;
+  int worst_rank = 0, rank = 0;
+  for (const std::string& value : transport.all_gather(text)) {
+    Float32Precision p;
+    if (std::sscanf(value.c_str(), "%la %la %la", &p.largest_coordinate, &p.position_step,
+                    &p.mean_radius) == 3 &&
+        (!worst || p.step_per_radius() > worst->step_per_radius()))
+      worst = p, worst_rank = rank;
+    ++rank;
   }
-  return worst;
+  return {worst, worst_rank};
 }
 
 // `--color-by auto` decided once for all ranks: scalar only if every rank that holds particles
@@ -210,8 +219,9 @@ int run(Transport& t, const RenderFlags& f) {
   collectively(t, "reading --particles",
                [&] { loaded = load_input(replace_rank(f.particles, rank), f.scalar_column); });
   double load_ms = ms_since(load_start);
-  const nlohmann::json float32_input =
-      worst_float32_report(t, float32_report(loaded, replace_rank(f.particles, rank)));
+  // One warning, for the coarsest rank: with one input file every rank has the same rounding.
+  const auto [float32, float32_rank] = coarsest_float32(t, float32_precision(loaded));
+  if (rank == 0) warn_if_degraded(float32, replace_rank(f.particles, float32_rank));
   Bounds bounds = global_bounds(t, loaded);
   FrameRequest request;
   RenderFlags resolved = f;
@@ -296,7 +306,7 @@ int run(Transport& t, const RenderFlags& f) {
   double total_ms = ms_since(start);
   if (f.json) {
     nlohmann::json j = frame_json(out_path, summary, context->info(), load_ms, encode_ms, total_ms);
-    j["float32_input"] = float32_input;
+    j["float32_input"] = float32_json(float32);
     j["composite"] = composite_json(out, f, pipeline, ranks);
     std::cout << j.dump(2) << "\n";
   } else {

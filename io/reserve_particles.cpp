@@ -13,8 +13,6 @@ void reserve_particles(Particles& particles, std::uint64_t n, bool with_scalar,
     particles.spheres.reserve(n);
     if (with_scalar) particles.scalar.reserve(n);
   } catch (const std::bad_alloc&) {
-    particles.spheres = {};
-    particles.scalar = {};
     throw UsageError(source + ": " + std::to_string(n) + " particles need " +
                      std::to_string(n * each) + " bytes of host memory (" + std::to_string(each) +
                      " a particle: center, radius" + (with_scalar ? " and scalar" : "") +

@@ -24,7 +24,10 @@ class BenchAccuracyTest(unittest.TestCase):
                                capture_output=True, text=True, timeout=600)
             cls.run_info = "\nexit %d\nstderr: %s" % (p.returncode, p.stderr[-2000:])
             cls.returncode, cls.table = p.returncode, p.stdout
-            cls.rows = json.load(open(out)) if os.path.exists(out) else []
+            cls.rows = []
+            if os.path.exists(out):
+                with open(out) as f:
+                    cls.rows = json.load(f)
 
     def test_runs_and_writes_every_row(self):
         self.assertEqual(self.returncode, 0, self.run_info)

@@ -65,8 +65,7 @@ ReferenceImage binned_reference_render(const Particles& particles, const FrameRe
     glm::dvec3 rel = glm::dvec3(s.x, s.y, s.z) - request.camera.eye;
     centers[k] = {glm::dot(rel, basis.right), glm::dot(rel, basis.up),
                   glm::dot(rel, basis.forward)};
-    bool valid = std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
-                 std::isfinite(s.radius) && s.radius > 0;
+    bool valid = drawable(s);
     if (!valid) continue;
     PixelBox box = pixel_box(centers[k], s.radius, basis, w, h);
     for (uint32_t j = box.j0; j <= box.j1 && box.i0 <= box.i1; ++j) {

@@ -24,8 +24,7 @@ ReferenceImage reference_render(const Particles& particles, const FrameRequest& 
   spheres.reserve(particles.size());
   for (const Sphere& s : particles.spheres) {
     glm::dvec3 rel = glm::dvec3(s.x, s.y, s.z) - request.camera.eye;
-    bool valid = std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) &&
-                 std::isfinite(s.radius) && s.radius > 0;
+    bool valid = drawable(s);
     glm::dvec3 c{glm::dot(rel, basis.right), glm::dot(rel, basis.up), glm::dot(rel, basis.forward)};
     bool splat = valid && request.quality == Quality::Fast && c.z > s.radius &&
                  s.radius * request.height / (2 * basis.tan_y) < request.splat_below_px * c.z;
