@@ -5,11 +5,13 @@ graphics renderer and fast quality (harness and contract: cli_harness.py)."""
 import json
 import math
 import os
+import random
 import struct
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cli_harness import CliTestCase, main, png_size, read_npy, render, tree  # noqa: E402
+from cli_harness import (  # noqa: E402
+    CliTestCase, f64, main, npy_bytes, png_size, read_npy, render, tree)
 
 
 class GoodRunTest(CliTestCase):
@@ -131,6 +133,30 @@ class GoodRunTest(CliTestCase):
         p = self.assert_good(render("good5.npy", "--json", outs=["--out", "d.png"]),
                              ["o.png", "d.png"])
         self.assertIsNone(json.loads(p.stdout)["float32_input"])
+
+    def test_float64_far_from_the_origin_renders_the_same(self):
+        # The API test of far-from-origin scenes, through the .npy reader and the fitted camera.
+        rng = random.Random(11)
+        spheres = [(rng.random(), rng.random(), rng.random(), rng.uniform(0.01, 0.04))
+                   for _ in range(400)]
+        ids = {}
+        for offset in [0.0, 1e4, 1e6, 1e8]:
+            name = "at%g.npy" % offset
+            values = [v for x, y, z, r in spheres for v in (x + offset, y + offset, z, r)]
+            with open(self.path(name), "wb") as f:
+                f.write(npy_bytes("<f8", (len(spheres), 4), f64(*values)))
+            self.inputs = tree(self.dir)
+            outs = ["--out", name + ".png", "--id-out", name + ".ids.npy"]
+            p = self.assert_good(render(name, "--json", outs=outs, size=["--size", "64x64"]),
+                                 [name + ".png", name + ".ids.npy"])
+            self.assertIsNone(json.loads(p.stdout)["float32_input"])
+            self.assertNotIn("warning", p.stderr)
+            _, start, data = read_npy(self.path(name + ".ids.npy"))
+            ids[offset] = struct.unpack("<4096q", data[start:])
+        self.assertGreater(len(set(ids[0.0])), 100)  # most spheres are visible
+        for offset in [1e4, 1e6, 1e8]:
+            differ = sum(a != b for a, b in zip(ids[0.0], ids[offset]))
+            self.assertLess(differ / 4096, 0.001, "translated by %g" % offset)
 
     def test_csv_invalid_rows_are_skipped(self):
         args = ["render", "--particles", "skipped.csv", "--out", "img.png", "--size", "32x24",
