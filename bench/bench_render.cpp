@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
+    std::vector<double> occlusion_sample, occlusion_rest, occlusion_survivors;
     vki::FrameCounts counts;
     bool binned = false, tiles = false, deferred = false, occluding = false;
     for (int i = 0; i < repeat; ++i) {
@@ -120,6 +121,9 @@ int main(int argc, char** argv) {
       render.push_back(f.timings.render_ms.value_or(0));
       binning.push_back(f.timings.binning_ms.value_or(0));
       shading.push_back(f.timings.shading_ms.value_or(0));
+      occlusion_sample.push_back(f.timings.occlusion_sample_ms.value_or(0));
+      occlusion_rest.push_back(f.timings.occlusion_rest_ms.value_or(0));
+      occlusion_survivors.push_back(f.timings.occlusion_survivors_ms.value_or(0));
       resolve.push_back(f.timings.resolve_ms.value_or(0));
       readback.push_back(f.timings.readback_ms);
       total.push_back(f.timings.total_ms);
@@ -156,6 +160,9 @@ int main(int argc, char** argv) {
           {"render", median(render)},
           {"binning", median(binning)},
           {"shading", median(shading)},
+          {"occlusion_sample", median(occlusion_sample)},
+          {"occlusion_rest", median(occlusion_rest)},
+          {"occlusion_survivors", median(occlusion_survivors)},
           {"resolve", median(resolve)},
           {"readback", median(readback)},
           {"total", median(total)}}},

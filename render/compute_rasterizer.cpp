@@ -68,6 +68,22 @@ uint64_t segment_capacity(uint64_t particles) {
 
 bool use_deferred_shading(DeferredShading choice) { return choice != DeferredShading::Off; }
 
+// The timestamps of chunk c: kChunkStamps slots from 1 + kChunkStamps * c (slot 0 starts the
+// frame). Only those of the passes a frame runs are written, and only those are read.
+enum ChunkStamp : uint32_t {
+  kBinsStart,
+  kBinsEnd,
+  kSampleStart,  // occlusion culling: the sample pass and the hiz tiles
+  kSampleEnd,    // then the rest of pass 1, culled behind them
+  kRestEnd,      // then on GPUs the survivor list's pass
+  kSurvivorsEnd,
+  kChunkStamps
+};
+
+uint32_t chunk_stamp(size_t chunk, ChunkStamp stamp) {
+  return static_cast<uint32_t>(1 + kChunkStamps * chunk + stamp);
+}
+
 }  // namespace
 
 ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options)
@@ -340,8 +356,7 @@ void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, 
 }
 
 // One command buffer for all chunks: each reads its own RasterParams slot and starts with
-// empty large-pass lists and bins; the keys and counters accumulate over the chunks. Timestamp
-// 0 starts the frame, 1 + 2c and 2 + 2c bracket chunk c's binning, the last one ends the frame.
+// empty large-pass lists and bins; the keys and counters accumulate over the chunks.
 void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned,
                                       bool tiles, bool occlusion, vk::Timestamps& timestamps) {
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
@@ -365,16 +380,16 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
       continue;
     }
     if (binned) {
-      timestamps.write(cb, 1 + 2 * static_cast<uint32_t>(c));
+      timestamps.write(cb, chunk_stamp(c, kBinsStart));
       record_screen_bins(cb, params, count);
-      timestamps.write(cb, 2 + 2 * static_cast<uint32_t>(c));
+      timestamps.write(cb, chunk_stamp(c, kBinsEnd));
     }
     if (tiles) {
       vk::Grid grid =
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       tile_pass_->dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, request, params, count, occlusion);
+      record_small_pass(cb, request, params, c, occlusion, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -386,9 +401,12 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 // (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest
 // (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then its survivors).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
-                                          uint64_t params, uint64_t count, bool occlusion) {
+                                          uint64_t params, size_t chunk, bool occlusion,
+                                          vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
+  const uint64_t count = chunks_[chunk].count;
   if (occlusion) {
+    timestamps.write(cb, chunk_stamp(chunk, kSampleStart));
     const uint64_t sample_params = params + chunks_.size() * sizeof(glsl::RasterParams);
     const uint64_t stride = glsl::kOcclusionSampleStride;
     const uint64_t samples = (count + stride - 1) / stride;
@@ -400,9 +418,11 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     grid = vk::grid_for((tiles + kHizGroup - 1) / kHizGroup, max_groups);
     hiz_pass_.dispatch(cb, &params, grid.x, grid.y);
     vk::compute_to_compute_barrier(cb);
+    timestamps.write(cb, chunk_stamp(chunk, kSampleEnd));
   }
   const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
   (occlusion ? *occluded_pass_ : small_pass_).dispatch(cb, &params, grid.x, grid.y);
+  if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kRestEnd));
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
     const uint64_t groups =
@@ -410,6 +430,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     survivors_pass_->dispatch(
         cb, &params,
         static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
+    timestamps.write(cb, chunk_stamp(chunk, kSurvivorsEnd));
   }
 }
 
@@ -502,9 +523,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     }
   }
 
-  // Timestamps: 0 and `rastered` bracket the raster passes (record_raster), `last` ends the
-  // deferred shading after them.
-  const uint32_t rastered = 1 + 2 * static_cast<uint32_t>(chunks_.size()), last = rastered + 1;
+  // Timestamps: 0 and `rastered` bracket the raster passes (record_raster, the chunks' own
+  // between them), `last` ends the deferred shading after them.
+  const uint32_t rastered = chunk_stamp(chunks_.size(), kBinsStart), last = rastered + 1;
   vk::Timestamps timestamps(context_, last + 1);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
@@ -524,10 +545,20 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   if (!frame.timings.render_ms) {
     frame.timings.render_ms = timestamps.elapsed_ms(0, last);
     if (deferred) frame.timings.shading_ms = timestamps.elapsed_ms(rastered, last);
-    for (uint32_t c = 0; binned && c < chunks_.size(); ++c) {
-      std::optional<double> ms = timestamps.elapsed_ms(1 + 2 * c, 2 + 2 * c);
-      if (ms) frame.timings.binning_ms = frame.timings.binning_ms.value_or(0) + *ms;
+    const auto over_chunks = [&](ChunkStamp from, ChunkStamp to) {
+      std::optional<double> sum;
+      for (size_t c = 0; c < chunks_.size(); ++c)
+        if (auto ms = timestamps.elapsed_ms(chunk_stamp(c, from), chunk_stamp(c, to)))
+          sum = sum.value_or(0) + *ms;
+      return sum;
+    };
+    if (binned) frame.timings.binning_ms = over_chunks(kBinsStart, kBinsEnd);
+    if (occlusion) {
+      frame.timings.occlusion_sample_ms = over_chunks(kSampleStart, kSampleEnd);
+      frame.timings.occlusion_rest_ms = over_chunks(kSampleEnd, kRestEnd);
     }
+    if (occlusion && survivors_pass_)
+      frame.timings.occlusion_survivors_ms = over_chunks(kRestEnd, kSurvivorsEnd);
   }
   glsl::RasterCounters slots[glsl::kCounterSlots], counters{};
   std::memcpy(slots, counters_.mapped(), sizeof slots);

@@ -90,7 +90,7 @@ class ComputeRasterizer {
   bool shared_tiles(const FrameRequest& request) const;
   bool occlusion_culled(const FrameRequest& request, bool tiles) const;
   void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
-                         uint64_t count, bool occlusion);
+                         size_t chunk, bool occlusion, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
                      bool occlusion, vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);

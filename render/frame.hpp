@@ -38,6 +38,9 @@ struct FrameTimings {
   std::optional<double> render_ms;
   std::optional<double> binning_ms;  // the part of render_ms spent in the screen-bin sort
   std::optional<double> shading_ms;  // the part of render_ms spent in deferred shading
+  // With occlusion culling, the parts of render_ms in its sample pass and hiz tiles, in the rest
+  // of pass 1 culled behind them, and (GPUs) in drawing the survivor list.
+  std::optional<double> occlusion_sample_ms, occlusion_rest_ms, occlusion_survivors_ms;
   std::optional<double> resolve_ms;
   double readback_ms = 0;
   double total_ms = 0;  // wall clock of the whole render() call

@@ -35,6 +35,7 @@ vkinsitu_vulkan_test(test_extremes render/test_extremes.cpp)
 vkinsitu_vulkan_test(test_graphics_renderer render/test_graphics_renderer.cpp)
 vkinsitu_vulkan_test(test_quality render/test_quality.cpp)
 vkinsitu_vulkan_test(test_binned_reference render/test_binned_reference.cpp)
+vkinsitu_vulkan_test(test_frame_timings render/test_frame_timings.cpp)
 
 add_subdirectory(bench)
 add_subdirectory(io)
