@@ -6,11 +6,10 @@
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # quick (not in the default; its parts quick-tests, quick-demo, quick-render are stages too): what
-# the open issues wait on, for a call of a few minutes: the
-# tests that have not yet run on a GPU (QUICK_TESTS), the demo at K = 10 on one rank and on
-# DEMO_RANKS (default 4) ranks sharing the GPU, occlusion culling (default, off, workgroup
-# gather; input and Morton order) at 6M and 100M, and with ALT_BENCH its 100M rows (ROUNDS
-# alternations, default 2).
+# the open issues wait on, for a call of a few minutes: the tests that have not yet run on a GPU
+# (QUICK_TESTS), the demo at K = 10 on one rank and on DEMO_RANKS (default 4) ranks sharing the
+# GPU, occlusion culling (default, off, workgroup gather; input and Morton order) at 6M and 100M
+# in the order that decides, with ALT_BENCH's 100M default among them (ROUNDS rounds, default 2).
 # tests: the whole suite on the GPU (validation layer on) and ci/gpu-suite.sh (CUDA tests,
 # compute-sanitizer, CUDA combine bench); readback: where a frame's readback time goes
 # (bench_readback); render: the renderer table; billion: 10^9 particles
@@ -60,7 +59,8 @@ alternate_builds() {
 }
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests=${QUICK_TESTS:-Executor|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion}
+  quick_tests='Executor|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion|FrameTimings'
+  quick_tests=${QUICK_TESTS:-$quick_tests}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
   tail -15 "$out/ctest_quick.txt"
@@ -74,24 +74,28 @@ if [[ $stages == *" quick-demo "* ]]; then
     "$B/apps/vkinsitu" --backend cuda --pipeline ggg | tee "$out/demo_overhead_ranks.md"
 fi
 if [[ $stages == *" quick-render "* ]]; then
-  # Occlusion culling at 6M @1024² and 100M @4096²: the default (culled, survivors listed on a
-  # GPU), without it, and the workgroup gather; at 100M also the list with 16 bins across (the
-  # fourth session's fastest binning of this scene), without bins, and in Morton order (a DEM
-  # code's cell order) with and without culling.
+  # Occlusion culling at 6M @1024² and 100M @4096², the rows that decide first (a call is often
+  # cut short): the default (culled, survivors listed on a GPU) and without it at both sizes,
+  # Morton order (a DEM code's cell order), with ALT_BENCH its 100M default beside this build's,
+  # then Morton without culling, the workgroup gather, 16 bins across (the fourth session's
+  # fastest binning of this scene) and no bins. Each row at most 60 s.
+  s6="random:6000000 --size 1024x1024 --repeat 9" s1="random:100000000 --size 4096x4096 --repeat 5"
+  rows=("$s6" "$s6 --occlusion-culling off" "$s1" "$s1 --occlusion-culling off"
+    "$s1 --order morton" alt "$s1 --order morton --occlusion-culling off"
+    "$s6 --occlusion-survivors workgroup" "$s1 --occlusion-survivors workgroup"
+    "$s1 --screen-bins-x 16" "$s1 --screen-bins off")
   for round in $(seq "${ROUNDS:-2}"); do
-    for scene in "random:6000000 --size 1024x1024 --repeat 9" \
-      "random:100000000 --size 4096x4096 --repeat 5"; do
-      for variant in "" "--occlusion-culling off" "--occlusion-survivors workgroup" \
-        "--screen-bins-x 16" "--screen-bins off" "--order morton" \
-        "--order morton --occlusion-culling off"; do
-        [[ $scene == random:6000000* && $variant == --screen-bins* ]] && continue
-        # shellcheck disable=SC2086  # the arguments are split on purpose
-        "$B/bench/bench_render" --particles $scene $variant |
-          sed "s/^{/{\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
-      done
+    for row in "${rows[@]}"; do
+      bench=$B/bench/bench_render tag=this
+      if [ "$row" = alt ]; then
+        [ -n "${ALT_BENCH:-}" ] || continue
+        bench=$ALT_BENCH tag=alt row=$s1
+      fi
+      # shellcheck disable=SC2086  # the arguments are split on purpose
+      timeout 60 "$bench" --particles $row |
+        sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
     done
   done
-  alternate_builds "random:100000000 --size 4096x4096"
 fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
