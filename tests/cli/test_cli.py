@@ -153,7 +153,7 @@ class GoodRunTest(CliTestCase):
             self.assertNotIn("warning", p.stderr)
             _, start, data = read_npy(self.path(name + ".ids.npy"))
             ids[offset] = struct.unpack("<4096q", data[start:])
-        self.assertGreater(len(set(ids[0.0])), 100)  # most spheres are visible
+        self.assertGreater(len(set(ids[0.0])), 100)  # not an empty image: >100 spheres seen
         for offset in [1e4, 1e6, 1e8]:
             differ = sum(a != b for a, b in zip(ids[0.0], ids[offset]))
             self.assertLess(differ / 4096, 0.001, "translated by %g" % offset)

@@ -65,8 +65,7 @@ ReferenceImage binned_reference_render(const Particles& particles, const FrameRe
     glm::dvec3 rel = glm::dvec3(s.x, s.y, s.z) - request.camera.eye;
     centers[k] = {glm::dot(rel, basis.right), glm::dot(rel, basis.up),
                   glm::dot(rel, basis.forward)};
-    bool valid = drawable(s);
-    if (!valid) continue;
+    if (!drawable(s)) continue;
     PixelBox box = pixel_box(centers[k], s.radius, basis, w, h);
     for (uint32_t j = box.j0; j <= box.j1 && box.i0 <= box.i1; ++j) {
       for (uint32_t i = box.i0; i <= box.i1; ++i) {
