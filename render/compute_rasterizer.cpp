@@ -1,8 +1,6 @@
 #include "render/compute_rasterizer.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstring>
 
 #include "render/key.hpp"
@@ -10,7 +8,6 @@
 #include "shaders/spirv.hpp"
 #include "util/clock.hpp"
 #include "util/error.hpp"
-#include "util/parallel.hpp"
 #include "vk/timestamps.hpp"
 
 namespace vki {
@@ -44,11 +41,6 @@ uint64_t hiz_bytes(const FrameRequest& request) {
 
 // The survivor list (draw_particle.glsl): a 16-byte header, then 32 bytes a footprint.
 uint64_t survivor_list_bytes(uint32_t capacity) { return 16 + uint64_t{capacity} * 32; }
-
-// Grows `buffer` to hold at least `bytes`; contents are not kept.
-void reserve(vk::Context& context, vk::Buffer& buffer, uint64_t bytes, vk::MemoryIntent intent) {
-  if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(context, bytes, intent);
-}
 
 // The key image written by shaders of `stages`, made visible to what reads it next: the shade and
 // decode passes, copies, or the host.
@@ -186,162 +178,6 @@ uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) con
   return static_cast<uint32_t>(std::max<uint64_t>(16384, pixels / 256));
 }
 
-uint64_t ComputeRasterizer::max_pixels() const {
-  return std::min<uint64_t>(context_.info().max_memory_allocation_size / sizeof(uint64_t),
-                            UINT32_MAX);
-}
-
-void ComputeRasterizer::check_request(const FrameRequest& request) const {
-  const uint64_t pixels = uint64_t{request.width} * request.height;
-  VKI_REQUIRE(request.width >= 1 && request.height >= 1, UsageError,
-              "--size: width and height must be at least 1");
-  VKI_REQUIRE(pixels <= max_pixels(), UsageError,
-              "--size " << request.width << "x" << request.height << ": the key image needs "
-                        << pixels * 8 << " bytes; " << context_.info().name << " allows at most "
-                        << max_pixels() << " pixels per image ("
-                        << context_.info().max_memory_allocation_size << " bytes per buffer)");
-  if (graphics_pass_) graphics_pass_->check_extent(request.width, request.height);
-  VKI_REQUIRE(
-      std::isfinite(request.splat_below_px) && request.splat_below_px >= 0, UsageError,
-      "--splat-below: expected a finite number of pixels >= 0, got " << request.splat_below_px);
-}
-
-uint64_t ComputeRasterizer::chunk_particles() const {
-  const uint64_t most = context_.info().max_memory_allocation_size / (4 * sizeof(float));
-  return options_.chunk_particles ? std::min(options_.chunk_particles, most) : most;
-}
-
-void check_particle_memory(const vk::DeviceInfo& info, const Particles& particles,
-                           bool with_scalars, uint64_t chunk_particles, uint64_t image_pixels,
-                           uint64_t pass_bytes) {
-  const uint64_t n = particles.size(), chunk = std::min(n, chunk_particles);
-  const uint64_t per_particle =
-      16 + (with_scalars ? 4 : 0) + (particles.global_index.empty() ? 0 : 4);
-  // + a chunk's large list, screen-bin order and bins; the keys, RGBA8 and depth of the image
-  const uint64_t bytes =
-      n * per_particle + 3 * chunk * sizeof(uint32_t) + image_pixels * 16 + pass_bytes;
-  VKI_REQUIRE(bytes <= info.device_local_heap_bytes, UsageError,
-              particles.source << ": " << n << " particles need " << bytes
-                               << " bytes of device memory (" << per_particle
-                               << " per particle, plus work buffers and the image); " << info.name
-                               << " has " << info.device_local_heap_bytes
-                               << " bytes in its largest device-local heap");
-}
-
-void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& request,
-                               Frame& frame) {
-  Clock::time_point start = Clock::now();
-  check_request(request);
-  const uint64_t n = particles.size();
-  // IDs are 32-bit key payloads, and UINT32_MAX marks the background.
-  VKI_REQUIRE(n < UINT32_MAX, UsageError,
-              particles.source << ": " << n << " particles; at most " << UINT32_MAX - 1
-                               << " per rank (particle IDs are 32-bit)");
-  VKI_REQUIRE(
-      !particles.has_scalar() || particles.scalar.size() == n, UsageError,
-      particles.source << ": " << particles.scalar.size() << " scalars for " << n << " particles");
-  VKI_REQUIRE(particles.global_index.empty() || particles.global_index.size() == n, UsageError,
-              particles.source << ": " << particles.global_index.size() << " global indices for "
-                               << n << " particles");
-  const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
-  const uint64_t per_chunk = chunk_particles();
-  check_particle_memory(context_.info(), particles, with_scalars, per_chunk,
-                        uint64_t{request.width} * request.height,
-                        occlusion_bytes(request, std::min(n, per_chunk)));
-  prepare(request, n, std::min(n, per_chunk), frame);
-  const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
-  uploaded_.resize(chunks);  // frees the buffers of chunks a bigger upload needed
-  chunks_.clear();
-  const glm::dvec3 eye = request.camera.eye;
-  for (uint64_t c = 0; c < chunks; ++c) {
-    const uint64_t first = c * per_chunk, count = std::min(per_chunk, n - first);
-    ChunkBuffers& b = uploaded_[c];
-    reserve(context_, b.spheres, std::max<uint64_t>(count, 1) * 16, vk::MemoryIntent::DeviceLocal);
-    // Rebase on the eye in double precision, then narrow: float32 keeps ~7 digits of the
-    // distance from the eye, not of the distance from the origin.
-    b.spheres.upload_generated(
-        count * 16,
-        [&](std::span<std::byte> bytes, VkDeviceSize offset) {
-          float* out = reinterpret_cast<float*>(bytes.data());
-          const Sphere* in = particles.spheres.data() + first + offset / 16;
-          parallel_for(bytes.size() / 16, [&](uint64_t begin, uint64_t end) {
-            for (uint64_t i = begin; i < end; ++i) {
-              out[4 * i + 0] = static_cast<float>(in[i].x - eye.x);
-              out[4 * i + 1] = static_cast<float>(in[i].y - eye.y);
-              out[4 * i + 2] = static_cast<float>(in[i].z - eye.z);
-              out[4 * i + 3] = static_cast<float>(in[i].radius);
-            }
-          });
-        },
-        staging_);
-    Chunk chunk{b.spheres.address(), 0, 0, first, count};
-    if (!with_scalars) b.scalars = {};
-    if (particles.global_index.empty()) b.ids = {};
-    if (with_scalars) {
-      reserve(context_, b.scalars, std::max<uint64_t>(count, 1) * sizeof(float),
-              vk::MemoryIntent::DeviceLocal);
-      // Narrowed straight into the staging memory, like the spheres: no host copy of the chunk.
-      b.scalars.upload_generated(
-          count * sizeof(float),
-          [&](std::span<std::byte> bytes, VkDeviceSize offset) {
-            float* out = reinterpret_cast<float*>(bytes.data());
-            const double* in = particles.scalar.data() + first + offset / sizeof(float);
-            parallel_for(bytes.size() / sizeof(float), [&](uint64_t begin, uint64_t end) {
-              for (uint64_t i = begin; i < end; ++i) out[i] = static_cast<float>(in[i]);
-            });
-          },
-          staging_);
-      chunk.scalars = b.scalars.address();
-    }
-    if (!particles.global_index.empty()) {
-      reserve(context_, b.ids, std::max<uint64_t>(count, 1) * sizeof(uint32_t),
-              vk::MemoryIntent::DeviceLocal);
-      b.ids.upload(std::as_bytes(std::span(particles.global_index).subspan(first, count)));
-      chunk.ids = b.ids.address();
-    }
-    chunks_.push_back(chunk);
-  }
-  scalar_range_ = scalar_range(request.style, particles);
-  origin_ = glm::vec3(0.0f);
-  frame.timings.upload_ms += ms_since(start);
-}
-
-void ComputeRasterizer::use_shared(const SharedSpheres& shared, const FrameRequest& request,
-                                   Frame& frame) {
-  check_request(request);
-  VKI_REQUIRE(shared.spheres && shared.spheres->size() >= shared.count * 16, UsageError,
-              "shared particle buffer of " << (shared.spheres ? shared.spheres->size() : 0)
-                                           << " bytes cannot hold " << shared.count
-                                           << " spheres (16 bytes each)");
-  VKI_REQUIRE(!shared.scalars || shared.scalars->size() >= shared.count * 4, UsageError,
-              "shared scalar buffer of " << shared.scalars->size() << " bytes cannot hold "
-                                         << shared.count << " float32 values");
-  VKI_REQUIRE(shared.count < UINT32_MAX, UsageError,
-              shared.count << " shared particles: at most " << UINT32_MAX - 1 << " per frame");
-  prepare(request, shared.count, shared.count, frame);
-  scalar_range_ = shared.scalar_range;
-  chunks_ = {{shared.spheres->address(), shared.scalars ? shared.scalars->address() : 0, 0, 0,
-              shared.count}};
-  // The shaders subtract `origin` from every position: the eye, in the buffer's frame.
-  origin_ = glm::vec3(request.camera.eye - shared.origin);
-}
-
-void ComputeRasterizer::prepare(const FrameRequest& request, uint64_t n, uint64_t largest_chunk,
-                                Frame& frame) {
-  reserve(context_, large_list_, (largest_chunk + 1) * sizeof(uint32_t),
-          vk::MemoryIntent::DeviceLocal);
-  reserve(context_, large_tiles_, 8 + large_tile_capacity(request) * 8,
-          vk::MemoryIntent::DeviceLocal);
-  const uint64_t pixels = uint64_t{request.width} * request.height;
-  reserve(context_, keys_, pixels * sizeof(uint64_t),
-          options_.exportable_keys ? vk::MemoryIntent::Exportable : vk::MemoryIntent::DeviceLocal);
-  particle_count_ = n;
-  largest_chunk_ = largest_chunk;
-  frame.width = request.width;
-  frame.height = request.height;
-  frame.counts.input = n;
-}
-
 // The counting sort of shaders/common/screen_bins.glsl: tally, scan, scatter.
 void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count) {
   const uint64_t per_group = bin_group_particles(count);
@@ -466,16 +302,17 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
   const bool binned = screen_binned(request), tiles = binned && shared_tiles(request);
   if (binned) {
-    reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-    reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
-    reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
-            vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t),
+                vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
+                vk::MemoryIntent::DeviceLocal);
     p.order = order_.address();
     p.bin_of = bin_of_.address();
     p.bins = bins_.address();
     if (tiles) {
-      reserve(context_, segments_, 16 + segment_capacity(largest_chunk_) * 16,
-              vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, segments_, 16 + segment_capacity(largest_chunk_) * 16,
+                  vk::MemoryIntent::DeviceLocal);
       p.segments = segments_.address();
       p.bin_width = p.bin_height = glsl::kBinTileSide;
       p.bins_x = (request.width + p.bin_width - 1) / p.bin_width;
@@ -489,12 +326,12 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   const bool occlusion = occlusion_culled(request, tiles);
   if (occlusion) {
     p.hiz_tiles_x = hiz_tiles(request).first;
-    reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (survivors_pass_) {
       p.survivor_capacity = survivor_capacity(largest_chunk_);
-      reserve(context_, survivors_, survivor_list_bytes(p.survivor_capacity),
-              vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, survivors_, survivor_list_bytes(p.survivor_capacity),
+                  vk::MemoryIntent::DeviceLocal);
       p.survivors = survivors_.address();
     }
   }
@@ -505,7 +342,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling
   // each chunk's sample pass's.
   const size_t chunks = chunks_.size();
-  reserve(context_, params_, (occlusion ? 2 : 1) * chunks * sizeof p, vk::MemoryIntent::Upload);
+  vk::reserve(context_, params_, (occlusion ? 2 : 1) * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
     p.spheres = chunk.spheres;
@@ -579,9 +416,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
 void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame, Readback rgba) {
   const uint64_t pixels = uint64_t{request.width} * request.height;
   if (request.want_rgba)
-    reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, rgba_, pixels * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
   if (request.want_depth)
-    reserve(context_, depth_, pixels * sizeof(float), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, depth_, pixels * sizeof(float), vk::MemoryIntent::DeviceLocal);
   DecodePush push{keys_.address(), request.want_rgba ? rgba_.address() : 0,
                   request.want_depth ? depth_.address() : 0, static_cast<uint32_t>(pixels),
                   request.style.background_rgba};

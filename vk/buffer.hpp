@@ -70,6 +70,11 @@ class Buffer {
   MemoryIntent intent_ = MemoryIntent::DeviceLocal;
 };
 
+// Grows `buffer` to hold at least `bytes`, replacing it; its contents are not kept.
+inline void reserve(Context& context, Buffer& buffer, VkDeviceSize bytes, MemoryIntent intent) {
+  if (!buffer || buffer.size() < bytes) buffer = Buffer(context, bytes, intent);
+}
+
 // Orders transfer writes (fills, copies) before compute reads and writes, and compute writes
 // before later compute or transfer work: the only hazards vkinsitu's passes have.
 void barrier(VkCommandBuffer cb, VkPipelineStageFlags src, VkAccessFlags src_access,
