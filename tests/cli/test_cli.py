@@ -158,6 +158,27 @@ class GoodRunTest(CliTestCase):
             differ = sum(a != b for a, b in zip(ids[0.0], ids[offset]))
             self.assertLess(differ / 4096, 0.001, "translated by %g" % offset)
 
+    def test_coincident_particles_are_identical_across_processes(self):
+        # The API test renders twice in one process; here two processes, each with its own
+        # device and upload, must write the same bytes, and the smallest index wins every tie.
+        with open(self.path("same.npy"), "wb") as f:
+            f.write(npy_bytes("<f8", (300, 4), f64(*[0.4, 0.5, 0.6, 0.2] * 300)))
+        self.inputs = tree(self.dir)
+        outputs = {}
+        for run in ["a", "b"]:
+            names = [run + ".png", run + ".depth.npy", run + ".ids.npy"]
+            outs = ["--out", names[0], "--depth-out", names[1], "--id-out", names[2]]
+            self.assert_good(render("same.npy", outs=outs, size=["--size", "48x40"]), names)
+            self.inputs = tree(self.dir)
+            outputs[run] = []
+            for name in names:
+                with open(self.path(name), "rb") as f:
+                    outputs[run].append(f.read())
+        self.assertEqual(outputs["a"], outputs["b"])
+        _, start, data = read_npy(self.path("a.ids.npy"))
+        ids = struct.unpack("<1920q", data[start:])
+        self.assertEqual(set(ids), {-1, 0})  # the sphere and the background, nothing else
+
     def test_csv_invalid_rows_are_skipped(self):
         args = ["render", "--particles", "skipped.csv", "--out", "img.png", "--size", "32x24",
                 "--json"]
