@@ -68,11 +68,11 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
               particles.source << ": " << particles.global_index.size() << " global indices for "
                                << n << " particles");
   const bool with_scalars = particles.has_scalar() && request.style.color_by == ColorBy::Scalar;
-  const uint64_t per_chunk = chunk_particles();
+  const uint64_t per_chunk = chunk_particles(), largest_chunk = std::min(n, per_chunk);
   check_particle_memory(context_.info(), particles, with_scalars, per_chunk,
                         uint64_t{request.width} * request.height,
-                        occlusion_bytes(request, std::min(n, per_chunk)));
-  prepare(request, n, std::min(n, per_chunk), frame);
+                        occlusion_bytes(request, largest_chunk));
+  prepare(request, n, largest_chunk, frame);
   const uint64_t chunks = std::max<uint64_t>(1, (n + per_chunk - 1) / per_chunk);
   uploaded_.resize(chunks);  // frees the buffers of chunks a bigger upload needed
   chunks_.clear();
