@@ -71,7 +71,7 @@ std::pair<std::optional<Float32Precision>, int> coarsest_float32(
     Float32Precision p;
     if (std::sscanf(value.c_str(), "%la %la %la", &p.largest_coordinate, &p.position_step,
                     &p.mean_radius) == 3 &&
-        (!worst || p.step_per_radius() > worst->step_per_radius()))
+        p.coarser_than(worst))
       worst = p, worst_rank = rank;
     ++rank;
   }

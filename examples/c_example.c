@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
               (unsigned long long)stats.validation_messages);
       ok = 0;
     }
+    /* float32 positions far from the origin move the spheres: say so (docs/api.md). */
+    if (ok && rank == 0 && stats.float32_step_per_radius > 0.01)
+      fprintf(stderr, "c_example: float32 positions are %g apart, %.2g of the mean radius\n",
+              stats.float32_position_step, stats.float32_step_per_radius);
     if (ok && stats.rendered && rank == 0) {
       FILE* written = fopen(stats.output, "rb");
       ok = written != NULL;

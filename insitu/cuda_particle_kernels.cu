@@ -32,6 +32,8 @@ __device__ void fold(Summary& into, const Summary& other) {
   }
   into.scalar_lo = fmin(into.scalar_lo, other.scalar_lo);
   into.scalar_hi = fmax(into.scalar_hi, other.scalar_hi);
+  into.largest = fmax(into.largest, other.largest);
+  into.radius_sum += other.radius_sum;
 }
 
 // The same validity rule and arithmetic (float widened to double) as particle_bounds() and
@@ -39,7 +41,8 @@ __device__ void fold(Summary& into, const Summary& other) {
 __global__ void summarize_kernel(const float4* spheres, const float* scalars, uint64_t count,
                                  Summary* partial) {
   Summary mine{
-      0, {INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, INFINITY, -INFINITY};
+      0, {INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, INFINITY, -INFINITY, 0,
+      0};
   for (uint64_t i = blockIdx.x * uint64_t{blockDim.x} + threadIdx.x; i < count;
        i += uint64_t{gridDim.x} * blockDim.x) {
     const float4 s = spheres[i];
@@ -49,7 +52,9 @@ __global__ void summarize_kernel(const float4* spheres, const float* scalars, ui
       for (int k = 0; k < 3; ++k) {
         mine.lo[k] = fmin(mine.lo[k], c[k] - r);
         mine.hi[k] = fmax(mine.hi[k], c[k] + r);
+        mine.largest = fmax(mine.largest, fabs(c[k]));
       }
+      mine.radius_sum += r;
     }
     if (scalars && isfinite(scalars[i])) {
       mine.scalar_lo = fmin(mine.scalar_lo, double(scalars[i]));

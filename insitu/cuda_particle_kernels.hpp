@@ -1,7 +1,8 @@
 // The two CUDA passes the in situ API runs over particles in device memory: the copy-in gather
 // (any vki_array layout, float32 or float64, into the shared float4 spheres and float scalars)
-// and the reduction behind the auto view and the scalar range (bounds and scalar min..max of one
-// rank's particles, without copying them to the host). Shared by nvcc (C++17) and C++20 code, so
+// and the reduction behind the auto view, the scalar range and the float32 report (bounds, scalar
+// min..max, largest coordinate and mean radius of one rank's particles, without copying them to
+// the host). Shared by nvcc (C++17) and C++20 code, so
 // it includes no project header and carries no CUDA types.
 #pragma once
 
@@ -35,6 +36,7 @@ struct Summary {
   uint64_t valid;               // spheres with a finite centre and a positive finite radius
   double lo[3], hi[3];          // over the valid spheres, radii included
   double scalar_lo, scalar_hi;  // over the finite scalars
+  double largest, radius_sum;   // the largest |x|, |y| or |z|, and the radii, of the valid spheres
 };
 
 constexpr uint32_t kSummaryBlocks = 240;

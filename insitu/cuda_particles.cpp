@@ -131,10 +131,15 @@ LocalSummary CudaParticles::prepare(const std::optional<vki_particle_arrays>& co
   LocalSummary mine;
   mine.count = count;
   mine.has_scalar = has_scalar() && count > 0;
+  uint64_t valid = 0;
+  double largest = 0, radius_sum = 0;
   for (const kernels::Summary& block : partial) {
     mine.scalar = {std::min(mine.scalar.first, block.scalar_lo),
                    std::max(mine.scalar.second, block.scalar_hi)};
     if (block.valid == 0) continue;
+    valid += block.valid;
+    largest = std::max(largest, block.largest);
+    radius_sum += block.radius_sum;
     const glm::dvec3 lo(block.lo[0], block.lo[1], block.lo[2]);
     const glm::dvec3 hi(block.hi[0], block.hi[1], block.hi[2]);
     mine.bounds.lo = mine.bounds.empty ? lo : glm::min(mine.bounds.lo, lo);
@@ -144,6 +149,8 @@ LocalSummary CudaParticles::prepare(const std::optional<vki_particle_arrays>& co
   // As scalar_range() does for host particles whose scalars are all non-finite.
   if (mine.has_scalar && !(mine.scalar.first <= mine.scalar.second)) mine.scalar = {0.0, 1.0};
   if (!mine.has_scalar) mine.scalar = {INFINITY, -INFINITY};
+  // The shared buffers are float32 at absolute positions, whatever type the arrays had.
+  if (valid > 0) mine.float32 = float32_precision(largest, radius_sum / double(valid));
   return mine;
 }
 

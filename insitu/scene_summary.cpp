@@ -15,18 +15,21 @@ LocalSummary summarize_local(const Particles& mine) {
   s.has_scalar = mine.has_scalar();
   s.bounds = particle_bounds(mine);
   if (s.has_scalar) s.scalar = scalar_range(RenderStyle{}, mine);
+  s.float32 = float32_precision(mine);
   return s;
 }
 
 SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mine) {
   const Bounds& b = mine.bounds;
   const auto [lo, hi] = mine.scalar;
+  const Float32Precision f32 = mine.float32.value_or(Float32Precision{});
   // 'vote': '-' abstains (no particles), '1' has a scalar, '0' has none. %a is exact.
-  char text[400];
-  std::snprintf(text, sizeof text, "%llu %c %d %a %a %a %a %a %a %a %a",
+  char text[512];
+  std::snprintf(text, sizeof text, "%llu %c %d %a %a %a %a %a %a %a %a %d %a %a",
                 (unsigned long long)mine.count,
                 mine.count == 0 ? '-' : (mine.has_scalar ? '1' : '0'), b.empty ? 1 : 0, b.lo.x,
-                b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z, lo, hi);
+                b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z, lo, hi, mine.float32 ? 1 : 0,
+                f32.largest_coordinate, f32.mean_radius);
   SceneSummary s;
   s.scalar = {INFINITY, -INFINITY};
   bool voted = false, all = true;
@@ -34,13 +37,14 @@ SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mi
   for (size_t r = 0; r < ranks.size(); ++r) {
     unsigned long long count = 0;
     char vote = '-';
-    int empty = 1;
+    int empty = 1, float32 = 0;
     Bounds rb;
-    double rlo = 0, rhi = 0;
+    double rlo = 0, rhi = 0, largest = 0, mean_radius = 0;
     const int fields =
-        std::sscanf(ranks[r].c_str(), "%llu %c %d %la %la %la %la %la %la %la %la", &count, &vote,
-                    &empty, &rb.lo.x, &rb.lo.y, &rb.lo.z, &rb.hi.x, &rb.hi.y, &rb.hi.z, &rlo, &rhi);
-    VKI_REQUIRE(fields == 11, Error, "malformed scene summary from rank " << r);
+        std::sscanf(ranks[r].c_str(), "%llu %c %d %la %la %la %la %la %la %la %la %d %la %la",
+                    &count, &vote, &empty, &rb.lo.x, &rb.lo.y, &rb.lo.z, &rb.hi.x, &rb.hi.y,
+                    &rb.hi.z, &rlo, &rhi, &float32, &largest, &mean_radius);
+    VKI_REQUIRE(fields == 14, Error, "malformed scene summary from rank " << r);
     if (r < size_t(transport.rank())) s.first_index += count;
     s.total += count;
     if (vote != '-') {
@@ -48,6 +52,10 @@ SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mi
       all = all && vote == '1';
     }
     s.scalar = {std::min(s.scalar.first, rlo), std::max(s.scalar.second, rhi)};
+    if (float32) {
+      const Float32Precision p = float32_precision(largest, mean_radius);
+      if (p.coarser_than(s.float32)) s.float32 = p;
+    }
     if (empty) continue;
     s.bounds.lo = s.bounds.empty ? rb.lo : glm::min(s.bounds.lo, rb.lo);
     s.bounds.hi = s.bounds.empty ? rb.hi : glm::max(s.bounds.hi, rb.hi);

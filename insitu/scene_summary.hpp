@@ -1,7 +1,8 @@
 // What every rank must know about the whole scene before a frame, gathered in one collective:
 // the bounds of all particles (for the auto view), whether every rank holding particles has a
-// scalar (for colour "auto"), the scalar range over all ranks, and where this rank's particles
-// start in the global numbering (ID colours must not depend on the split).
+// scalar (for colour "auto"), the scalar range over all ranks, where this rank's particles
+// start in the global numbering (ID colours must not depend on the split), and the coarsest
+// float32 rounding of any rank's positions (reported in vki_frame_stats).
 #pragma once
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <utility>
 
 #include "composite/transport.hpp"
+#include "io/float32_precision.hpp"
 #include "io/particles.hpp"
 #include "render/camera.hpp"
 
@@ -20,6 +22,7 @@ struct SceneSummary {
   std::pair<double, double> scalar;  // finite min..max over all ranks; lo > hi when none
   uint64_t first_index = 0;          // particles on the ranks before this one
   uint64_t total = 0;
+  std::optional<Float32Precision> float32;  // the coarsest rank's; nullopt when none has float32
 };
 
 // What one rank contributes: computed from host particles here, or on the GPU for particles in
@@ -29,6 +32,7 @@ struct LocalSummary {
   bool has_scalar = false;
   Bounds bounds;                                          // of the valid spheres
   std::pair<double, double> scalar{INFINITY, -INFINITY};  // finite min..max; lo > hi when none
+  std::optional<Float32Precision> float32;                // float32 positions: their rounding
 };
 LocalSummary summarize_local(const Particles& mine);
 

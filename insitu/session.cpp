@@ -334,6 +334,10 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   stats.particles_input = out.totals.input;
   stats.particles_skipped = out.totals.skipped;
   stats.particles_in_view = out.totals.in_view();
+  if (scene.float32) {
+    stats.float32_position_step = scene.float32->position_step;
+    stats.float32_step_per_radius = scene.float32->step_per_radius();
+  }
 
   const Clock::time_point write_start = Clock::now();
   const std::string path = writes ? settings_.output.path(step) : "";

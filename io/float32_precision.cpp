@@ -17,11 +17,16 @@ std::optional<Float32Precision> float32_precision(const Particles& particles) {
     ++count;
   }
   if (count == 0) return std::nullopt;
+  return float32_precision(largest, radius_sum / double(count));
+}
+
+Float32Precision float32_precision(double largest_coordinate, double mean_radius) {
   Float32Precision p;
-  p.largest_coordinate = largest;
+  p.largest_coordinate = largest_coordinate;
   // Every input value was a float32, so `largest` is one: its exponent gives the spacing.
-  p.position_step = largest > 0 ? std::ldexp(1.0, std::ilogb(float(largest)) - 23) : 0;
-  p.mean_radius = radius_sum / double(count);
+  p.position_step =
+      largest_coordinate > 0 ? std::ldexp(1.0, std::ilogb(float(largest_coordinate)) - 23) : 0;
+  p.mean_radius = mean_radius;
   return p;
 }
 

@@ -21,10 +21,18 @@ struct Float32Precision {
   // (`degraded`), and the remedy is float64 input or coordinates nearer the origin.
   double step_per_radius() const { return position_step / mean_radius; }
   bool degraded() const { return step_per_radius() > 0.01; }
+  // Ranks compare their roundings by this: what an image lost is bounded by its worst share.
+  bool coarser_than(const std::optional<Float32Precision>& other) const {
+    return !other || step_per_radius() > other->step_per_radius();
+  }
 };
 
 // nullopt unless the input was float32 and holds a drawable sphere.
 std::optional<Float32Precision> float32_precision(const Particles& particles);
+
+// The same from a reduction done elsewhere (the GPU's, for particles in CUDA memory): the
+// largest |coordinate| of the drawable spheres, itself a float32 value, and their mean radius.
+Float32Precision float32_precision(double largest_coordinate, double mean_radius);
 
 // One line for stderr, naming the numbers and the remedy.
 std::string float32_warning(const Float32Precision& p, const std::string& source);

@@ -194,6 +194,11 @@ typedef struct vki_frame_stats {
   uint64_t bytes_sent, bytes_received; /* this rank, compositing */
   /* summed over every rank: input, skipped (non-finite or bad radius), in view */
   uint64_t particles_input, particles_skipped, particles_in_view;
+  /* float32 positions (host VKI_FLOAT32 arrays, and all VKI_MEMORY_CUDA particles, which render
+   * from float32 buffers): the float32 spacing at the farthest drawable centre, and that spacing
+   * over the mean radius, of the rank where this ratio is largest; both 0 when no rank has float32
+   * positions. Above 0.01 the rounding visibly moves sphere edges (docs/api.md, "Precision"). */
+  double float32_position_step, float32_step_per_radius;
   uint64_t validation_messages; /* Vulkan validation messages seen so far on this rank */
   char output[VKI_PATH_MAX];    /* the file written at this step ("" if none, or not root) */
 } vki_frame_stats;

@@ -2,8 +2,9 @@
 // VKI_MEMORY_CUDA, written by a CUDA kernel) and copy-in (vki_attach_particles with cudaMalloc
 // arrays of float64 SoA and strided float32 AoS) must render the image that the same particles
 // attached from host memory render (the host path rebases on the eye in double, the shared path
-// in float32: at most 0.1% of the pixels may differ); bad calls get clear errors. Without a CUDA
-// device only the "no device" error is checked; everything else reports SKIPPED.
+// in float32: at most 0.1% of the pixels may differ) and report the same float32 rounding; bad
+// calls get clear errors. Without a CUDA device only the "no device" error is checked; everything
+// else reports SKIPPED.
 #include <cuda_runtime.h>
 #include <gtest/gtest.h>
 
@@ -82,7 +83,8 @@ std::vector<float> host_scalars() {
 // Renders the host copy of the particles (float32 AoS, as the shared buffer holds them).
 std::vector<uint8_t> render_from_host(vki_context* ctx, int64_t step,
                                       const std::vector<Float4>& spheres,
-                                      const std::vector<float>& scalars) {
+                                      const std::vector<float>& scalars,
+                                      vki_frame_stats* host_stats = nullptr) {
   vki_particle_arrays a{};
   a.count = kCount;
   a.memory = VKI_MEMORY_HOST;
@@ -93,7 +95,17 @@ std::vector<uint8_t> render_from_host(vki_context* ctx, int64_t step,
   vki_frame_stats stats{};
   EXPECT_EQ(vki_visualize(ctx, step, &stats), VKI_OK) << vki_last_error();
   EXPECT_EQ(stats.particles_input, kCount);
+  if (host_stats) *host_stats = stats;
   return read_png(stats.output);
+}
+
+// The GPU reduction's float32 report equals the host pass's over the same float32 values (the
+// radius sum's order differs, so the ratio only to rounding).
+void expect_same_float32_report(const vki_frame_stats& device, const vki_frame_stats& host) {
+  EXPECT_GT(host.float32_position_step, 0) << "float32 host arrays are reported";
+  EXPECT_EQ(device.float32_position_step, host.float32_position_step);
+  EXPECT_NEAR(device.float32_step_per_radius, host.float32_step_per_radius,
+              1e-12 * host.float32_step_per_radius);
 }
 
 void expect_same_image(const std::vector<uint8_t>& device, const std::vector<uint8_t>& host) {
@@ -140,7 +152,9 @@ TEST(InsituCuda, ZeroCopyRendersWhatTheHostPathRenders) {
   EXPECT_EQ(stats.particles_input, kCount);
   EXPECT_EQ(stats.validation_messages, 0u);
   const std::vector<uint8_t> device = read_png(stats.output);
-  expect_same_image(device, render_from_host(ctx.handle, 2, host_spheres(), scalars));
+  vki_frame_stats host_stats{};
+  expect_same_image(device, render_from_host(ctx.handle, 2, host_spheres(), scalars, &host_stats));
+  expect_same_float32_report(stats, host_stats);
   cudaStreamDestroy(stream);
 }
 
@@ -151,7 +165,8 @@ TEST(InsituCuda, CopyInFromCudaMallocArraysRendersWhatTheHostPathRenders) {
   ASSERT_EQ(ctx.status, VKI_OK) << vki_last_error();
   const std::vector<Float4> spheres = host_spheres();
   const std::vector<float> scalars = host_scalars();
-  const std::vector<uint8_t> host = render_from_host(ctx.handle, 0, spheres, scalars);
+  vki_frame_stats host_stats{};
+  const std::vector<uint8_t> host = render_from_host(ctx.handle, 0, spheres, scalars, &host_stats);
 
   // float64 SoA, every component its own cudaMalloc array.
   std::vector<double> x(kCount), y(kCount), z(kCount), r(kCount), s(kCount);
@@ -174,6 +189,8 @@ TEST(InsituCuda, CopyInFromCudaMallocArraysRendersWhatTheHostPathRenders) {
   ASSERT_EQ(vki_visualize(ctx.handle, 1, &stats), VKI_OK) << vki_last_error();
   EXPECT_EQ(stats.particles_input, kCount);
   expect_same_image(read_png(stats.output), host);
+  // float64 arrays, but rendered from the float32 shared buffers: the rounding is reported.
+  expect_same_float32_report(stats, host_stats);
 
   // float32 AoS with a stride: xyz and radius read out of one float4 array.
   Float4* d4 = upload_to_device(spheres);

@@ -347,6 +347,45 @@ TEST(CApiImage, AttachedArraysRenderLikeTheInternalRenderer) {
   EXPECT_EQ(vki_finalize(ctx), VKI_OK);
 }
 
+// Float32 host arrays report their rounding (docs/api.md, "Precision"); float64 ones report none.
+TEST(CApiFloat32, StatsReportTheRoundingOfFloat32Positions) {
+  vki_config c = small_config();
+  c.validation = 1;
+  vki_context* ctx = nullptr;
+  ASSERT_EQ(vki_initialize(&c, &ctx), VKI_OK) << vki_last_error();
+  constexpr int n = 20;
+  const auto attach = [&](const void* xyz, vki_type type) {
+    vki_particle_arrays a{};
+    a.count = n;
+    a.xyz = {xyz, type, 0};
+    a.constant_radius = 0.5;
+    ASSERT_EQ(vki_attach_particles(ctx, &a), VKI_OK) << vki_last_error();
+  };
+  std::vector<float> far32(3 * n, 0.f), near32(3 * n, 0.f);
+  std::vector<double> far64(3 * n, 0.0);
+  for (int i = 0; i < n; ++i)
+    far32[3 * i] = float(1e6 + i), far64[3 * i] = 1e6 + i, near32[3 * i] = float(0.1 * i);
+  vki_frame_stats stats;
+
+  // Up to 1e6 + 19, inside [2^19, 2^20): float32 values 1/16 apart, 1/8 of the radius.
+  attach(far32.data(), VKI_FLOAT32);
+  ASSERT_EQ(vki_visualize(ctx, 0, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.float32_position_step, 0.0625);
+  EXPECT_EQ(stats.float32_step_per_radius, 0.125);
+  // The same positions as float64: nothing was rounded.
+  attach(far64.data(), VKI_FLOAT64);
+  ASSERT_EQ(vki_visualize(ctx, 1, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.float32_position_step, 0);
+  EXPECT_EQ(stats.float32_step_per_radius, 0);
+  // float32 near the origin (at most 1.9, so 2^-23 apart): reported, and negligible.
+  attach(near32.data(), VKI_FLOAT32);
+  ASSERT_EQ(vki_visualize(ctx, 2, &stats), VKI_OK) << vki_last_error();
+  EXPECT_EQ(stats.float32_position_step, std::ldexp(1.0, -23));
+  EXPECT_EQ(stats.float32_step_per_radius, std::ldexp(1.0, -22));
+  EXPECT_EQ(stats.validation_messages, 0u);
+  EXPECT_EQ(vki_finalize(ctx), VKI_OK);
+}
+
 void write_file(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(CApiConfigFile, LoadsEveryKey) {

@@ -57,6 +57,23 @@ TEST(Float32Precision, SkippedSpheresDoNotCount) {
   EXPECT_FALSE(float32_precision(none).has_value());
 }
 
+TEST(Float32Precision, FromAReductionAndComparedAcrossRanks) {
+  // What the GPU reduction hands over gives the same report as the host pass.
+  const Float32Precision host = *float32_precision(float32_scene(1e6, 0.01));
+  const Float32Precision reduced = float32_precision(1e6 + 0.75, 0.01);
+  EXPECT_EQ(reduced.position_step, host.position_step);
+  EXPECT_EQ(reduced.step_per_radius(), host.step_per_radius());
+  EXPECT_EQ(float32_precision(0.0, 0.5).position_step, 0) << "all centres at the origin";
+  // The coarser rank is the one whose step is larger against its own spheres, not the one
+  // farther out: 1e3 with radius 1e-5 (step 6.1e-5, 6.1 radii) beats 1e6 with radius 1.
+  const Float32Precision near_tiny = float32_precision(1e3, 1e-5);
+  const Float32Precision far_big = float32_precision(1e6, 1.0);
+  EXPECT_TRUE(near_tiny.coarser_than(far_big));
+  EXPECT_FALSE(far_big.coarser_than(near_tiny));
+  EXPECT_TRUE(far_big.coarser_than(std::nullopt)) << "any report beats none";
+  EXPECT_FALSE(far_big.coarser_than(far_big)) << "ties keep the first";
+}
+
 TEST(Float32Precision, WarningNamesTheNumbersAndTheRemedy) {
   std::string w = float32_warning(*float32_precision(float32_scene(1e6, 0.01)), "far.npy");
   for (const char* word : {"far.npy", "float32", "0.0625", "6.25", "float64"})
