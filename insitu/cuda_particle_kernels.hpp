@@ -2,8 +2,8 @@
 // (any vki_array layout, float32 or float64, into the shared float4 spheres and float scalars)
 // and the reduction behind the auto view, the scalar range and the float32 report (bounds, scalar
 // min..max, largest coordinate and mean radius of one rank's particles, without copying them to
-// the host). Shared by nvcc (C++17) and C++20 code, so
-// it includes no project header and carries no CUDA types.
+// the host). Shared by nvcc (C++17) and C++20 code, so it includes no project header and carries
+// no CUDA types.
 #pragma once
 
 #include <cstddef>
