@@ -39,15 +39,18 @@ CameraBasis camera_basis(const Camera& camera, uint32_t width, uint32_t height) 
 }
 
 Bounds particle_bounds(const Particles& particles) {
-  Bounds b;
+  // Infinite starts instead of a first-sphere branch: the loop stays a plain min/max pass.
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  bool any = false;
   for (const Sphere& s : particles.spheres) {
     if (!drawable(s)) continue;
-    glm::dvec3 lo(s.x - s.radius, s.y - s.radius, s.z - s.radius);
-    glm::dvec3 hi(s.x + s.radius, s.y + s.radius, s.z + s.radius);
-    b.lo = b.empty ? lo : glm::min(b.lo, lo);
-    b.hi = b.empty ? hi : glm::max(b.hi, hi);
-    b.empty = false;
+    const glm::dvec3 c(s.x, s.y, s.z);
+    lo = glm::min(lo, c - s.radius);
+    hi = glm::max(hi, c + s.radius);
+    any = true;
   }
+  Bounds b;
+  if (any) b = {lo, hi, false};
   return b;
 }
 
