@@ -1,6 +1,7 @@
 // The C API's contract: every bad call returns its documented status with a message and never
-// crashes; config files report unknown keys and bad values by name; and attached particles in
-// every layout and type render the same image, bit for bit, as the internal renderer.
+// crashes; config files report unknown keys and bad values by name; attached particles in every
+// layout and type render the same image, bit for bit, as the internal renderer; and float32
+// positions report their rounding in the frame stats.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
