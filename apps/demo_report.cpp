@@ -14,6 +14,13 @@ double other_ms(const VisTotals& v) {
   return std::max(0.0, v.visualize_ms - v.prepare_ms - v.render_ms - v.composite_ms - v.write_ms);
 }
 
+// The coarsest float32 rounding of the run; null where the positions were float64.
+nlohmann::json float32_report(const VisTotals& v) {
+  if (v.float32_step_per_radius == 0) return nullptr;
+  return {{"position_step", v.float32_position_step},
+          {"step_per_radius", v.float32_step_per_radius}};
+}
+
 }  // namespace
 
 double visible_vis_ms(const DemoReport& r) { return r.vis.snapshot_ms + r.vis.waited_ms; }
@@ -69,6 +76,9 @@ void print_demo_table(const DemoReport& r) {
         "(%.1f%%)\n",
         hidden_vis_ms(r) / 1000, v.visualize_ms / 1000,
         100 * share(hidden_vis_ms(r), v.visualize_ms));
+  if (v.float32_step_per_radius > 0)
+    std::printf("  float32 positions: rounded to steps of %.3g, %.3g of the mean radius\n",
+                v.float32_position_step, v.float32_step_per_radius);
   std::printf("  frames: %s/frame_*.png; video: %s\n", p.out_dir.c_str(), r.video.c_str());
 }
 
@@ -114,6 +124,7 @@ nlohmann::json demo_json(const DemoReport& r) {
       {"steady_overhead_vs_simulation", share(steady_vis_ms(r), r.simulation_ms)},
       {"hidden_share", share(hidden_vis_ms(r), v.visualize_ms)},
       {"bytes", {{"sent", v.bytes_sent}, {"received", v.bytes_received}}},
+      {"float32", float32_report(v)},
   };
 }
 

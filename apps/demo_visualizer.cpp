@@ -70,6 +70,10 @@ void DemoVisualizer::account(const vki_frame_stats& stats) {
   t.bytes_sent += static_cast<double>(stats.bytes_sent);
   t.bytes_received += static_cast<double>(stats.bytes_received);
   t.validation_messages = static_cast<double>(stats.validation_messages);
+  if (stats.float32_step_per_radius > t.float32_step_per_radius) {
+    t.float32_position_step = stats.float32_position_step;
+    t.float32_step_per_radius = stats.float32_step_per_radius;
+  }
   if (stats.output[0] != '\0') frames_.emplace_back(stats.output);
 }
 

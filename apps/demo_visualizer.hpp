@@ -28,6 +28,9 @@ struct VisTotals {
   // sets up (pipelines, buffers, imports) and so is reported apart from the steady state.
   double first_frame_ms = 0;
   vki_frame_stats first_stats{};  // the first rendered frame's stages, where its time went
+  // The float32 rounding of positions (vki_frame_stats) in the frame where it was coarsest
+  // against the spheres: the particles move, so a later frame may round more. 0: float64.
+  double float32_position_step = 0, float32_step_per_radius = 0;
   double bytes_sent = 0, bytes_received = 0, validation_messages = 0;
 };
 

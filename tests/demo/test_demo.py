@@ -103,6 +103,7 @@ class DemoTest(unittest.TestCase):
         self.assertEqual(report["frames"], len(FRAMES), info)
         self.assertEqual(report["particles"], 2000)
         self.assertEqual(report["video"], "skipped (--no-video)")
+        self.assertIsNone(report["float32"], "the DEM hands float64 positions")
         for key in ("wall", "simulation", "visualization", "render", "hidden"):
             self.assertGreaterEqual(report["ms"][key], 0, key)
         self.assertGreater(report["ms"]["simulation"], 0)

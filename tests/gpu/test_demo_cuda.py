@@ -1,9 +1,10 @@
 """`vkinsitu demo --backend cuda` smoke test: the CUDA DEM writes the zero-copy buffers the in situ
 API allocated, and every visualized step becomes a decodable, non-blank PNG (steps 0, 50, ...,
-200: five frames). With MPIEXEC, the same run on 3 ranks sharing the GPU (each stepping its slab,
-halos through the host) must give those frames byte for byte: the CUDA DEM's trajectories do not
-depend on the rank count (tests/dem/test_dem_mpi_cuda.cpp) and neither does compositing. Exits
-77 (ctest: skipped) when the build or the machine has no CUDA device.
+200: five frames); the table reports the float32 rounding of those buffers. With MPIEXEC, the
+same run on 3 ranks sharing the GPU (each stepping its slab, halos through the host) must give
+those frames byte for byte: the CUDA DEM's trajectories do not depend on the rank count
+(tests/dem/test_dem_mpi_cuda.cpp) and neither does compositing. Exits 77 (ctest: skipped) when
+the build or the machine has no CUDA device.
 
 usage: test_demo_cuda.py VKINSITU [MPIEXEC]
 """
@@ -65,6 +66,9 @@ def main():
             if r.returncode != 0:
                 print("%s: demo failed (exit %d)\nstdout:\n%s\nstderr:\n%s" % (
                     name, r.returncode, r.stdout, r.stderr))
+                return 1
+            if "float32 positions: rounded to steps of" not in r.stdout:
+                print("%s: the table does not report the float32 rounding\n%s" % (name, r.stdout))
                 return 1
             problem = check_frames(out)
             if problem:
