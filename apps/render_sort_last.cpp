@@ -6,15 +6,14 @@
 // hang.
 #include <cstdio>
 #include <filesystem>
-#include <glm/common.hpp>
 #include <iostream>
 #include <numeric>
-#include <sstream>
 
 #include "apps/render_flags.hpp"
 #include "composite/mpi_transport.hpp"
 #include "composite/partition.hpp"
 #include "composite/placed_transport.hpp"
+#include "composite/scene_summary.hpp"
 #include "composite/sort_last.hpp"
 #include "composite/topology.hpp"
 #include "util/error.hpp"
@@ -35,79 +34,6 @@ std::string replace_rank(std::string text, int rank) {
   for (size_t at; (at = text.find("{rank}")) != std::string::npos;)
     text.replace(at, 6, std::to_string(rank));
   return text;
-}
-
-// The union of every rank's particle bounds: what the camera fit sees is the whole scene.
-Bounds global_bounds(Transport& transport, const Particles& mine) {
-  Bounds b = particle_bounds(mine);
-  char text[200];
-  std::snprintf(text, sizeof text, "%d %a %a %a %a %a %a", b.empty ? 1 : 0, b.lo.x, b.lo.y, b.lo.z,
-                b.hi.x, b.hi.y, b.hi.z);
-  Bounds all;
-  for (const std::string& value : transport.all_gather(text)) {
-    int empty = 1;
-    Bounds r;
-    std::sscanf(value.c_str(), "%d %la %la %la %la %la %la", &empty, &r.lo.x, &r.lo.y, &r.lo.z,
-                &r.hi.x, &r.hi.y, &r.hi.z);
-    if (empty) continue;
-    all.lo = all.empty ? r.lo : glm::min(all.lo, r.lo);
-    all.hi = all.empty ? r.hi : glm::max(all.hi, r.hi);
-    all.empty = false;
-  }
-  return all;
-}
-
-// The float32 rounding of the rank whose step is the coarsest against its spheres, and that
-// rank: what the image lost is bounded by the worst share.
-std::pair<std::optional<Float32Precision>, int> coarsest_float32(
-    Transport& transport, const std::optional<Float32Precision>& mine) {
-  char text[100] = "none";
-  if (mine)
-    std::snprintf(text, sizeof text, "%a %a %a", mine->largest_coordinate, mine->position_step,
-                  mine->mean_radius);
-  std::optional<Float32Precision> worst;
-  int worst_rank = 0, rank = 0;
-  for (const std::string& value : transport.all_gather(text)) {
-    Float32Precision p;
-    if (std::sscanf(value.c_str(), "%la %la %la", &p.largest_coordinate, &p.position_step,
-                    &p.mean_radius) == 3 &&
-        p.coarser_than(worst))
-      worst = p, worst_rank = rank;
-    ++rank;
-  }
-  return {worst, worst_rank};
-}
-
-// `--color-by auto` decided once for all ranks: scalar only if every rank that holds particles
-// has a scalar (ranks with none abstain), so ranks cannot colour the same scene differently.
-std::string agree_color_by(Transport& transport, const std::string& flag, const Particles& mine) {
-  if (flag != "auto") return flag;
-  bool any = false, all = true;
-  for (const std::string& v : transport.all_gather(mine.size() == 0    ? "-"
-                                                   : mine.has_scalar() ? "1"
-                                                                       : "0")) {
-    if (v == "-") continue;
-    any = true;
-    all = all && v == "1";
-  }
-  return any && all ? "scalar" : "uniform";
-}
-
-// The colour-map range over every rank's scalars, unless --scalar-range gives one.
-void agree_scalar_range(Transport& transport, const Particles& mine, FrameRequest& request) {
-  if (request.style.scalar_range || request.style.color_by != ColorBy::Scalar) return;
-  auto [lo, hi] = scalar_range(request.style, mine);
-  if (!mine.has_scalar()) lo = INFINITY, hi = -INFINITY;
-  char text[80];
-  std::snprintf(text, sizeof text, "%a %a", lo, hi);
-  double all_lo = INFINITY, all_hi = -INFINITY;
-  for (const std::string& value : transport.all_gather(text)) {
-    double a = 0, b = 0;
-    std::sscanf(value.c_str(), "%la %la", &a, &b);
-    all_lo = std::min(all_lo, a);
-    all_hi = std::max(all_hi, b);
-  }
-  request.style.scalar_range = all_lo <= all_hi ? std::pair{all_lo, all_hi} : std::pair{0.0, 1.0};
 }
 
 // A tile is named by the rows it holds, [begin, end): OUT.rows<begin>-<end>.png. Rank order is
@@ -219,27 +145,29 @@ int run(Transport& t, const RenderFlags& f) {
   collectively(t, "reading --particles",
                [&] { loaded = load_input(replace_rank(f.particles, rank), f.scalar_column); });
   double load_ms = ms_since(load_start);
+  // One collective agrees on the whole scene: bounds, colour vote and range, float32 rounding
+  // and numbering, so every rank frames, colours and numbers it the same.
+  const SceneSummary scene = summarize_scene(t, loaded);
   // One warning, for the coarsest rank: with one input file every rank has the same rounding.
-  const auto [float32, float32_rank] = coarsest_float32(t, float32_precision(loaded));
-  if (rank == 0) warn_if_degraded(float32, replace_rank(f.particles, float32_rank));
-  Bounds bounds = global_bounds(t, loaded);
+  if (rank == 0) warn_if_degraded(scene.float32, replace_rank(f.particles, scene.float32_rank));
   FrameRequest request;
   RenderFlags resolved = f;
-  resolved.color_by = agree_color_by(t, f.color_by, loaded);
+  if (f.color_by == "auto") resolved.color_by = scene.all_have_scalar ? "scalar" : "uniform";
   collectively(t, "reading the render flags",
-               [&] { request = make_request(resolved, loaded, bounds); });
+               [&] { request = make_request(resolved, loaded, scene.bounds); });
   // Before any exchange that depends on them, the ranks must mean the same frame.
   agree_same(t, "the frame settings", frame_settings(request, options));
-  agree_scalar_range(t, loaded, request);
+  fill_scalar_range(request.style, scene);
   Particles share = take_share(loaded, partition, rank, ranks);
   if (partition == Partition::None) {
     // Per-rank inputs: number the particles globally, rank after rank.
-    std::vector<std::string> counts = t.all_gather(std::to_string(share.size()));
-    uint64_t offset = 0;
-    for (int r = 0; r < rank; ++r) offset += std::stoull(counts[r]);
+    collectively(t, "numbering the particles", [&] {
+      VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
+                  scene.total << " particles over all ranks exceed 2^32 - 1");
+    });
     share.global_index.resize(share.size());
-    for (size_t i = 0; i < share.size(); ++i)
-      share.global_index[i] = static_cast<uint32_t>(offset + i);
+    std::iota(share.global_index.begin(), share.global_index.end(),
+              static_cast<uint32_t>(scene.first_index));
   }
 
   std::unique_ptr<ComputeRasterizer> rasterizer;
@@ -306,7 +234,7 @@ int run(Transport& t, const RenderFlags& f) {
   double total_ms = ms_since(start);
   if (f.json) {
     nlohmann::json j = frame_json(out_path, summary, context->info(), load_ms, encode_ms, total_ms);
-    j["float32_input"] = float32_json(float32);
+    j["float32_input"] = float32_json(scene.float32);
     j["composite"] = composite_json(out, f, pipeline, ranks);
     std::cout << j.dump(2) << "\n";
   } else {

@@ -15,6 +15,7 @@ add_library(vkinsitu_composite STATIC
   partition.cpp
   placed_transport.cpp
   topology.cpp
+  scene_summary.cpp
 )
 target_link_libraries(vkinsitu_composite PUBLIC vkinsitu_util)
 # partition.cpp uses the particle bounds of render/camera.

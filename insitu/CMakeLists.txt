@@ -18,7 +18,6 @@ add_library(vkinsitu_insitu SHARED
   config_file.cpp
   output_pattern.cpp
   particle_input.cpp
-  scene_summary.cpp
   session.cpp
   registry.cpp
   c_api.cpp

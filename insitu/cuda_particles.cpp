@@ -113,8 +113,8 @@ void check_cuda_arrays(const vki_particle_arrays& checked) { gather_source(check
 
 void CudaParticles::wait_for_writes() const { VKI_CUDA_CHECK(cudaDeviceSynchronize()); }
 
-LocalSummary CudaParticles::prepare(const std::optional<vki_particle_arrays>& copy_in,
-                                    uint64_t count) {
+composite::LocalSummary CudaParticles::prepare(const std::optional<vki_particle_arrays>& copy_in,
+                                               uint64_t count) {
   VKI_REQUIRE(count <= capacity(), Error,
               count << " particles exceed the shared buffers' " << capacity());
   float* scalars = static_cast<float*>(shared_->scalars());
@@ -128,7 +128,7 @@ LocalSummary CudaParticles::prepare(const std::optional<vki_particle_arrays>& co
   std::vector<kernels::Summary> partial(kernels::kSummaryBlocks);
   VKI_CUDA_CHECK(cudaMemcpy(partial.data(), partial_blocks,
                             partial.size() * sizeof(kernels::Summary), cudaMemcpyDeviceToHost));
-  LocalSummary mine;
+  composite::LocalSummary mine;
   mine.count = count;
   mine.has_scalar = has_scalar() && count > 0;
   uint64_t valid = 0;

@@ -16,7 +16,7 @@
 #include <optional>
 #include <utility>
 
-#include "insitu/scene_summary.hpp"
+#include "composite/scene_summary.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "vkinsitu/vkinsitu.h"
 
@@ -49,7 +49,8 @@ class CudaParticles {
   void wait_for_writes() const;
   // Gathers `copy_in` (checked CUDA arrays of at most capacity() particles) if given, then
   // reduces the first `count` particles to this rank's summary.
-  LocalSummary prepare(const std::optional<vki_particle_arrays>& copy_in, uint64_t count);
+  composite::LocalSummary prepare(const std::optional<vki_particle_arrays>& copy_in,
+                                  uint64_t count);
 
   // Runs `render` between the acquire and release barriers of the shared buffers, with the
   // first `count` spheres as the rasterizer reads them.

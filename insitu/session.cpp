@@ -5,9 +5,9 @@
 #include <numeric>
 #include <utility>
 
+#include "composite/scene_summary.hpp"
 #include "composite/sort_last.hpp"
 #include "insitu/config_file.hpp"
-#include "insitu/scene_summary.hpp"
 #include "io/png_writer.hpp"
 #include "util/clock.hpp"
 #ifdef VKINSITU_HAVE_CUDA
@@ -248,7 +248,7 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
                 VKI_ERROR_DEVICE, [&] { cuda_->wait_for_writes(); });
 #endif
   const Clock::time_point prepare_start = Clock::now();
-  LocalSummary local;
+  composite::LocalSummary local;
   bool shared = false;  // render the CUDA buffers in place
   agreed_step(t, "vki_visualize: reading the particles", VKI_ERROR_INVALID_ARGUMENT,
               VKI_ERROR_INTERNAL, [&] {
@@ -261,34 +261,32 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
 #endif
                 if (!cuda_) {
                   read_particles(*arrays_, particles_);
-                  local = summarize_local(particles_);
+                  local = composite::summarize_local(particles_);
                 }
                 VKI_REQUIRE(settings_.color_auto || settings_.style.color_by != ColorBy::Scalar ||
                                 local.count == 0 || local.has_scalar,
                             UsageError,
                             "'color_by' is scalar but the attached particles have no scalar");
               });
-  const SceneSummary scene = agree_scene(t, local);
+  const composite::SceneSummary scene = composite::agree_scene(t, local);
   FrameRequest request;
-  agreed_step(
-      t, "vki_visualize: setting up the frame", VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_INTERNAL,
-      [&] {
-        VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
-                    scene.total << " particles over all ranks exceed 2^32 - 1");
-        request.width = settings_.width;
-        request.height = settings_.height;
-        request.style = settings_.style;
-        if (settings_.color_auto)
-          request.style.color_by = scene.all_have_scalar ? ColorBy::Scalar : ColorBy::Uniform;
-        if (request.style.color_by == ColorBy::Scalar && !request.style.scalar_range)
-          request.style.scalar_range =
-              scene.scalar.first <= scene.scalar.second ? scene.scalar : std::pair{0.0, 1.0};
-        request.camera = settings_.auto_view
-                             ? fit_view(*settings_.auto_view, scene.bounds, request.width,
-                                        request.height, settings_.camera.fov_y_deg)
-                             : settings_.camera;
-        camera_basis(request.camera, request.width, request.height);
-      });
+  agreed_step(t, "vki_visualize: setting up the frame", VKI_ERROR_INVALID_ARGUMENT,
+              VKI_ERROR_INTERNAL, [&] {
+                VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
+                            scene.total << " particles over all ranks exceed 2^32 - 1");
+                request.width = settings_.width;
+                request.height = settings_.height;
+                request.style = settings_.style;
+                if (settings_.color_auto)
+                  request.style.color_by =
+                      scene.all_have_scalar ? ColorBy::Scalar : ColorBy::Uniform;
+                composite::fill_scalar_range(request.style, scene);
+                request.camera = settings_.auto_view
+                                     ? fit_view(*settings_.auto_view, scene.bounds, request.width,
+                                                request.height, settings_.camera.fov_y_deg)
+                                     : settings_.camera;
+                camera_basis(request.camera, request.width, request.height);
+              });
   if (t.size() > 1 && !shared) {
     particles_.global_index.resize(particles_.size());
     std::iota(particles_.global_index.begin(), particles_.global_index.end(),

@@ -16,5 +16,9 @@ add_executable(test_topology test_topology.cpp)
 target_link_libraries(test_topology PRIVATE vkinsitu_composite GTest::gtest_main)
 gtest_discover_tests(test_topology)
 
+add_executable(test_scene_summary test_scene_summary.cpp)
+target_link_libraries(test_scene_summary PRIVATE vkinsitu_composite GTest::gtest_main)
+gtest_discover_tests(test_scene_summary)
+
 vkinsitu_vulkan_test(test_sort_last test_sort_last.cpp)
 target_link_libraries(test_sort_last PRIVATE vkinsitu_sort_last)

@@ -4,12 +4,6 @@ vkinsitu_vulkan_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE vkinsitu_insitu)
 vkinsitu_vulkan_test(test_background_write test_background_write.cpp)
 target_link_libraries(test_background_write PRIVATE vkinsitu_insitu)
-# The scene agreement over virtual ranks, its source compiled in: the API library exports only C.
-add_executable(test_scene_summary test_scene_summary.cpp
-                                  ${PROJECT_SOURCE_DIR}/insitu/scene_summary.cpp)
-target_link_libraries(test_scene_summary PRIVATE vkinsitu_composite GTest::gtest_main)
-target_include_directories(test_scene_summary PRIVATE ${PROJECT_SOURCE_DIR})
-gtest_discover_tests(test_scene_summary)
 
 set(_env VKINSITU_VALIDATION=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
 if(VKINSITU_SANITIZE)

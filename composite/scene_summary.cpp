@@ -1,13 +1,12 @@
-#include "insitu/scene_summary.hpp"
+#include "composite/scene_summary.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <glm/common.hpp>
 
-#include "render/style.hpp"
 #include "util/error.hpp"
 
-namespace vki::insitu {
+namespace vki::composite {
 
 LocalSummary summarize_local(const Particles& mine) {
   LocalSummary s;
@@ -19,7 +18,7 @@ LocalSummary summarize_local(const Particles& mine) {
   return s;
 }
 
-SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mine) {
+SceneSummary agree_scene(Transport& transport, const LocalSummary& mine) {
   const Bounds& b = mine.bounds;
   const auto [lo, hi] = mine.scalar;
   const Float32Precision f32 = mine.float32.value_or(Float32Precision{});
@@ -54,7 +53,7 @@ SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mi
     s.scalar = {std::min(s.scalar.first, rlo), std::max(s.scalar.second, rhi)};
     if (float32) {
       const Float32Precision p = float32_precision(largest, mean_radius);
-      if (p.coarser_than(s.float32)) s.float32 = p;
+      if (p.coarser_than(s.float32)) s.float32 = p, s.float32_rank = static_cast<int>(r);
     }
     if (empty) continue;
     s.bounds.lo = s.bounds.empty ? rb.lo : glm::min(s.bounds.lo, rb.lo);
@@ -65,4 +64,10 @@ SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mi
   return s;
 }
 
-}  // namespace vki::insitu
+void fill_scalar_range(RenderStyle& style, const SceneSummary& scene) {
+  if (style.color_by != ColorBy::Scalar || style.scalar_range) return;
+  style.scalar_range =
+      scene.scalar.first <= scene.scalar.second ? scene.scalar : std::pair{0.0, 1.0};
+}
+
+}  // namespace vki::composite

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "composite/local_transport.hpp"
-#include "insitu/scene_summary.hpp"
+#include "composite/scene_summary.hpp"
 
-namespace vki::insitu {
+namespace vki::composite {
 namespace {
 
 Particles rank_particles(int rank) {
@@ -28,9 +28,8 @@ Particles rank_particles(int rank) {
 
 std::vector<SceneSummary> agree(int ranks, Particles (*particles)(int)) {
   std::vector<SceneSummary> out(ranks);
-  composite::run_local_ranks(ranks, [&](composite::Transport& t) {
-    out[t.rank()] = summarize_scene(t, particles(t.rank()));
-  });
+  run_local_ranks(ranks,
+                  [&](Transport& t) { out[t.rank()] = summarize_scene(t, particles(t.rank())); });
   return out;
 }
 
@@ -51,7 +50,27 @@ TEST(SceneSummary, EveryRankAgreesOnTheWholeScene) {
     EXPECT_EQ(s[r].float32->position_step, 0.0625);
     EXPECT_EQ(s[r].float32->mean_radius, 0.5);
     EXPECT_TRUE(s[r].float32->degraded());
+    EXPECT_EQ(s[r].float32_rank, 1);
   }
+}
+
+TEST(SceneSummary, TheColourRangeIsEveryRanksUnlessTheStyleNamesOne) {
+  const SceneSummary scene = agree(4, rank_particles)[2];
+  RenderStyle style;
+  style.color_by = ColorBy::Scalar;
+  fill_scalar_range(style, scene);
+  EXPECT_EQ(style.scalar_range, std::make_pair(2.0, 3.0)) << "rank 0's scalars, on rank 2";
+  style.scalar_range = std::pair{-1.0, 1.0};
+  fill_scalar_range(style, scene);
+  EXPECT_EQ(style.scalar_range, std::make_pair(-1.0, 1.0));
+  RenderStyle uniform;
+  fill_scalar_range(uniform, scene);
+  EXPECT_FALSE(uniform.scalar_range.has_value()) << "no colour map, no range";
+  SceneSummary none;
+  none.scalar = {INFINITY, -INFINITY};
+  style.scalar_range.reset();
+  fill_scalar_range(style, none);
+  EXPECT_EQ(style.scalar_range, std::make_pair(0.0, 1.0)) << "no rank has a finite scalar";
 }
 
 Particles float64_only(int rank) {
@@ -69,4 +88,4 @@ TEST(SceneSummary, NoFloat32ReportWithoutFloat32Spheres) {
 }
 
 }  // namespace
-}  // namespace vki::insitu
+}  // namespace vki::composite

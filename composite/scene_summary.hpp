@@ -2,7 +2,8 @@
 // the bounds of all particles (for the auto view), whether every rank holding particles has a
 // scalar (for colour "auto"), the scalar range over all ranks, where this rank's particles
 // start in the global numbering (ID colours must not depend on the split), and the coarsest
-// float32 rounding of any rank's positions (reported in vki_frame_stats).
+// float32 rounding of any rank's positions. Both `vkinsitu render` under mpirun and the in situ
+// API agree on it this way, so they colour, frame and number a scene the same.
 #pragma once
 
 #include <cmath>
@@ -14,8 +15,9 @@
 #include "io/float32_precision.hpp"
 #include "io/particles.hpp"
 #include "render/camera.hpp"
+#include "render/style.hpp"
 
-namespace vki::insitu {
+namespace vki::composite {
 
 struct SceneSummary {
   Bounds bounds;                     // empty when no rank holds a valid particle
@@ -24,6 +26,7 @@ struct SceneSummary {
   uint64_t first_index = 0;          // particles on the ranks before this one
   uint64_t total = 0;
   std::optional<Float32Precision> float32;  // the coarsest rank's; nullopt when none has float32
+  int float32_rank = 0;                     // the rank it came from
 };
 
 // What one rank contributes: computed from host particles here, or on the GPU for particles in
@@ -38,9 +41,13 @@ struct LocalSummary {
 LocalSummary summarize_local(const Particles& mine);
 
 // Collective: every rank passes its own summary.
-SceneSummary agree_scene(composite::Transport& transport, const LocalSummary& mine);
-inline SceneSummary summarize_scene(composite::Transport& transport, const Particles& mine) {
+SceneSummary agree_scene(Transport& transport, const LocalSummary& mine);
+inline SceneSummary summarize_scene(Transport& transport, const Particles& mine) {
   return agree_scene(transport, summarize_local(mine));
 }
 
-}  // namespace vki::insitu
+// The colour map's range when the style names none: every rank's scalars, or 0..1 if no rank
+// has a finite one.
+void fill_scalar_range(RenderStyle& style, const SceneSummary& scene);
+
+}  // namespace vki::composite
