@@ -153,18 +153,18 @@ int run(Transport& t, const RenderFlags& f) {
   FrameRequest request;
   RenderFlags resolved = f;
   if (f.color_by == "auto") resolved.color_by = scene.all_have_scalar ? "scalar" : "uniform";
-  collectively(t, "reading the render flags",
-               [&] { request = make_request(resolved, loaded, scene.bounds); });
+  collectively(t, "reading the render flags", [&] {
+    // Per-rank inputs are numbered rank after rank (below), in 32-bit IDs.
+    VKI_REQUIRE(partition != Partition::None || scene.total <= UINT32_MAX, UsageError,
+                scene.total << " particles over all ranks exceed 2^32 - 1");
+    request = make_request(resolved, loaded, scene.bounds);
+  });
   // Before any exchange that depends on them, the ranks must mean the same frame.
   agree_same(t, "the frame settings", frame_settings(request, options));
   fill_scalar_range(request.style, scene);
   Particles share = take_share(loaded, partition, rank, ranks);
   if (partition == Partition::None) {
     // Per-rank inputs: number the particles globally, rank after rank.
-    collectively(t, "numbering the particles", [&] {
-      VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
-                  scene.total << " particles over all ranks exceed 2^32 - 1");
-    });
     share.global_index.resize(share.size());
     std::iota(share.global_index.begin(), share.global_index.end(),
               static_cast<uint32_t>(scene.first_index));
