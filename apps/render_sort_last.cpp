@@ -151,17 +151,14 @@ int run(Transport& t, const RenderFlags& f) {
   // One warning, for the coarsest rank: with one input file every rank has the same rounding.
   if (rank == 0) warn_if_degraded(scene.float32, replace_rank(f.particles, scene.float32_rank));
   FrameRequest request;
-  RenderFlags resolved = f;
-  if (f.color_by == "auto") resolved.color_by = scene.all_have_scalar ? "scalar" : "uniform";
   collectively(t, "reading the render flags", [&] {
-    // Per-rank inputs are numbered rank after rank (below), in 32-bit IDs.
-    VKI_REQUIRE(partition != Partition::None || scene.total <= UINT32_MAX, UsageError,
-                scene.total << " particles over all ranks exceed 2^32 - 1");
-    request = make_request(resolved, loaded, scene.bounds);
+    // Per-rank inputs are numbered rank after rank (below).
+    if (partition == Partition::None) require_32bit_numbering(scene);
+    request = make_request(f, loaded, scene.bounds);
+    resolve_colors(request.style, f.color_by == "auto", scene);
   });
   // Before any exchange that depends on them, the ranks must mean the same frame.
   agree_same(t, "the frame settings", frame_settings(request, options));
-  fill_scalar_range(request.style, scene);
   Particles share = take_share(loaded, partition, rank, ranks);
   if (partition == Partition::None) {
     // Per-rank inputs: number the particles globally, rank after rank.

@@ -64,10 +64,16 @@ SceneSummary agree_scene(Transport& transport, const LocalSummary& mine) {
   return s;
 }
 
-void fill_scalar_range(RenderStyle& style, const SceneSummary& scene) {
+void resolve_colors(RenderStyle& style, bool color_auto, const SceneSummary& scene) {
+  if (color_auto) style.color_by = scene.all_have_scalar ? ColorBy::Scalar : ColorBy::Uniform;
   if (style.color_by != ColorBy::Scalar || style.scalar_range) return;
   style.scalar_range =
       scene.scalar.first <= scene.scalar.second ? scene.scalar : std::pair{0.0, 1.0};
+}
+
+void require_32bit_numbering(const SceneSummary& scene) {
+  VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
+              scene.total << " particles over all ranks exceed 2^32 - 1");
 }
 
 }  // namespace vki::composite

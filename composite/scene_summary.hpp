@@ -46,8 +46,12 @@ inline SceneSummary summarize_scene(Transport& transport, const Particles& mine)
   return agree_scene(transport, summarize_local(mine));
 }
 
-// The colour map's range when the style names none: every rank's scalars, or 0..1 if no rank
-// has a finite one.
-void fill_scalar_range(RenderStyle& style, const SceneSummary& scene);
+// The style's colours for the whole scene, the same on every rank: colour "auto" (color_auto)
+// becomes scalar when every rank holding particles has a scalar, else uniform; a scalar colour
+// map without a named range spans every rank's scalars, or 0..1 if no rank has a finite one.
+void resolve_colors(RenderStyle& style, bool color_auto, const SceneSummary& scene);
+
+// Particles are numbered rank after rank in 32-bit IDs: a UsageError when the ranks hold more.
+void require_32bit_numbering(const SceneSummary& scene);
 
 }  // namespace vki::composite

@@ -272,15 +272,11 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
   FrameRequest request;
   agreed_step(t, "vki_visualize: setting up the frame", VKI_ERROR_INVALID_ARGUMENT,
               VKI_ERROR_INTERNAL, [&] {
-                VKI_REQUIRE(scene.total <= UINT32_MAX, UsageError,
-                            scene.total << " particles over all ranks exceed 2^32 - 1");
+                composite::require_32bit_numbering(scene);
                 request.width = settings_.width;
                 request.height = settings_.height;
                 request.style = settings_.style;
-                if (settings_.color_auto)
-                  request.style.color_by =
-                      scene.all_have_scalar ? ColorBy::Scalar : ColorBy::Uniform;
-                composite::fill_scalar_range(request.style, scene);
+                composite::resolve_colors(request.style, settings_.color_auto, scene);
                 request.camera = settings_.auto_view
                                      ? fit_view(*settings_.auto_view, scene.bounds, request.width,
                                                 request.height, settings_.camera.fov_y_deg)

@@ -7,6 +7,7 @@
 
 #include "composite/local_transport.hpp"
 #include "composite/scene_summary.hpp"
+#include "util/error.hpp"
 
 namespace vki::composite {
 namespace {
@@ -58,18 +59,18 @@ TEST(SceneSummary, TheColourRangeIsEveryRanksUnlessTheStyleNamesOne) {
   const SceneSummary scene = agree(4, rank_particles)[2];
   RenderStyle style;
   style.color_by = ColorBy::Scalar;
-  fill_scalar_range(style, scene);
+  resolve_colors(style, false, scene);
   EXPECT_EQ(style.scalar_range, std::make_pair(2.0, 3.0)) << "rank 0's scalars, on rank 2";
   style.scalar_range = std::pair{-1.0, 1.0};
-  fill_scalar_range(style, scene);
+  resolve_colors(style, false, scene);
   EXPECT_EQ(style.scalar_range, std::make_pair(-1.0, 1.0));
   RenderStyle uniform;
-  fill_scalar_range(uniform, scene);
+  resolve_colors(uniform, false, scene);
   EXPECT_FALSE(uniform.scalar_range.has_value()) << "no colour map, no range";
   SceneSummary none;
   none.scalar = {INFINITY, -INFINITY};
   style.scalar_range.reset();
-  fill_scalar_range(style, none);
+  resolve_colors(style, false, none);
   EXPECT_EQ(style.scalar_range, std::make_pair(0.0, 1.0)) << "no rank has a finite scalar";
 }
 
@@ -77,6 +78,34 @@ Particles float64_only(int rank) {
   Particles p = rank_particles(rank == 0 ? 0 : 3);
   p.input_was_float32 = rank == 1;  // float32, but with no sphere to judge
   return p;
+}
+
+TEST(SceneSummary, ColourAutoIsScalarOnlyWhenEveryRankWithParticlesHasOne) {
+  RenderStyle mixed;  // ranks 1 and 2 hold particles without a scalar
+  resolve_colors(mixed, true, agree(4, rank_particles)[0]);
+  EXPECT_EQ(mixed.color_by, ColorBy::Uniform) << "rank 0 has a scalar, but not every rank";
+  EXPECT_FALSE(mixed.scalar_range.has_value());
+  RenderStyle all;  // only rank 0 holds particles, with a scalar
+  resolve_colors(all, true, agree(3, float64_only)[2]);
+  EXPECT_EQ(all.color_by, ColorBy::Scalar) << "on rank 2, which holds nothing";
+  EXPECT_EQ(all.scalar_range, std::make_pair(2.0, 3.0));
+  RenderStyle id;
+  id.color_by = ColorBy::Id;
+  resolve_colors(id, false, agree(3, float64_only)[1]);
+  EXPECT_EQ(id.color_by, ColorBy::Id) << "a named colouring stays";
+}
+
+TEST(SceneSummary, GlobalNumbersMustFit32Bits) {
+  SceneSummary scene;
+  scene.total = UINT32_MAX;
+  EXPECT_NO_THROW(require_32bit_numbering(scene));
+  scene.total = uint64_t{UINT32_MAX} + 1;
+  try {
+    require_32bit_numbering(scene);
+    FAIL() << "2^32 particles were accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "4294967296 particles over all ranks exceed 2^32 - 1");
+  }
 }
 
 TEST(SceneSummary, NoFloat32ReportWithoutFloat32Spheres) {
