@@ -12,9 +12,12 @@ LocalSummary summarize_local(const Particles& mine) {
   LocalSummary s;
   s.count = mine.size();
   s.has_scalar = mine.has_scalar();
-  s.bounds = particle_bounds(mine);
-  if (s.has_scalar) s.scalar = scalar_range(RenderStyle{}, mine);
-  s.float32 = float32_precision(mine);
+  // One pass over the spheres: this runs every frame of the in situ API.
+  const SphereExtent extent = sphere_extent(mine.spheres);
+  s.bounds = bounds_of(extent);
+  s.float32 = float32_precision(extent, mine.input_was_float32);
+  // A rank whose scalars are all NaN adds nothing to the range (not scalar_range's 0..1).
+  s.scalar = finite_range(mine.scalar);
   return s;
 }
 

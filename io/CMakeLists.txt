@@ -12,6 +12,7 @@ add_library(vkinsitu_io STATIC
   png_writer.cpp
   reserve_particles.cpp
   spatial_order.cpp
+  sphere_extent.cpp
   text_fields.cpp
 )
 target_link_libraries(vkinsitu_io PUBLIC vkinsitu_util PRIVATE PNG::PNG ZLIB::ZLIB)

@@ -1,6 +1,5 @@
 #include "io/float32_precision.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,16 +7,13 @@ namespace vki {
 
 std::optional<Float32Precision> float32_precision(const Particles& particles) {
   if (!particles.input_was_float32) return std::nullopt;
-  double largest = 0, radius_sum = 0;
-  uint64_t count = 0;
-  for (const Sphere& s : particles.spheres) {
-    if (!drawable(s)) continue;
-    largest = std::max({largest, std::abs(s.x), std::abs(s.y), std::abs(s.z)});
-    radius_sum += s.radius;
-    ++count;
-  }
-  if (count == 0) return std::nullopt;
-  return float32_precision(largest, radius_sum / double(count));
+  return float32_precision(sphere_extent(particles.spheres), true);
+}
+
+std::optional<Float32Precision> float32_precision(const SphereExtent& extent,
+                                                  bool input_was_float32) {
+  if (!input_was_float32 || extent.drawable == 0) return std::nullopt;
+  return float32_precision(extent.largest_coordinate, extent.radius_sum / double(extent.drawable));
 }
 
 Float32Precision float32_precision(double largest_coordinate, double mean_radius) {

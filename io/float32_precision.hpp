@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/particles.hpp"
+#include "io/sphere_extent.hpp"
 
 namespace vki {
 
@@ -29,6 +30,9 @@ struct Float32Precision {
 
 // nullopt unless the input was float32 and holds a drawable sphere.
 std::optional<Float32Precision> float32_precision(const Particles& particles);
+// The same from their extent, when it is computed anyway.
+std::optional<Float32Precision> float32_precision(const SphereExtent& extent,
+                                                  bool input_was_float32);
 
 // The same from a reduction done elsewhere (the GPU's, for particles in CUDA memory): the
 // largest |coordinate| of the drawable spheres, itself a float32 value, and their mean radius.

@@ -38,20 +38,14 @@ CameraBasis camera_basis(const Camera& camera, uint32_t width, uint32_t height) 
   return b;
 }
 
-Bounds particle_bounds(const Particles& particles) {
-  // Infinite starts instead of a first-sphere branch: the loop stays a plain min/max pass.
-  glm::dvec3 lo(INFINITY), hi(-INFINITY);
-  bool any = false;
-  for (const Sphere& s : particles.spheres) {
-    if (!drawable(s)) continue;
-    const glm::dvec3 c(s.x, s.y, s.z);
-    lo = glm::min(lo, c - s.radius);
-    hi = glm::max(hi, c + s.radius);
-    any = true;
-  }
+Bounds bounds_of(const SphereExtent& extent) {
   Bounds b;
-  if (any) b = {lo, hi, false};
+  if (extent.drawable > 0) b = {extent.lo, extent.hi, false};
   return b;
+}
+
+Bounds particle_bounds(const Particles& particles) {
+  return bounds_of(sphere_extent(particles.spheres));
 }
 
 Camera fit_view(View view, const Bounds& bounds, uint32_t width, uint32_t height,

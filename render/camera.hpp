@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/particles.hpp"
+#include "io/sphere_extent.hpp"
 
 namespace vki {
 
@@ -36,6 +37,7 @@ struct Bounds {
 
 // The box holding every valid sphere (finite center, positive finite radius), radii included.
 Bounds particle_bounds(const Particles& particles);
+Bounds bounds_of(const SphereExtent& extent);
 
 enum class View { Iso, Front, Top, Side };
 

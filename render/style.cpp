@@ -1,5 +1,6 @@
 #include "render/style.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "util/error.hpp"
@@ -55,16 +56,21 @@ std::pair<double, double> parse_range(const std::string& text, const std::string
   return {lo, hi};
 }
 
+std::pair<double, double> finite_range(const std::vector<double>& values) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : values) {
+    // A select, not a skip: GCC 12 spills the skipping loop's lo, hi to the stack (6x slower).
+    const bool finite = std::isfinite(v);
+    lo = std::min(lo, finite ? v : INFINITY);
+    hi = std::max(hi, finite ? v : -INFINITY);
+  }
+  return {lo, hi};
+}
+
 std::pair<double, double> scalar_range(const RenderStyle& style, const Particles& particles) {
   if (style.scalar_range) return *style.scalar_range;
-  double lo = INFINITY, hi = -INFINITY;
-  for (double s : particles.scalar) {
-    if (!std::isfinite(s)) continue;
-    lo = std::min(lo, s);
-    hi = std::max(hi, s);
-  }
-  if (!(lo <= hi)) return {0.0, 1.0};
-  return {lo, hi};
+  const std::pair<double, double> r = finite_range(particles.scalar);
+  return r.first <= r.second ? r : std::pair{0.0, 1.0};
 }
 
 }  // namespace vki

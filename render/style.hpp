@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "io/particles.hpp"
 
@@ -36,7 +37,9 @@ ColorBy parse_color_by(const std::string& text, const Particles& particles);
 uint32_t parse_rgb(const std::string& text, const std::string& what);
 std::pair<double, double> parse_range(const std::string& text, const std::string& what);
 
-// The range colour mapping uses: the given one, or the min..max of the finite scalars.
+// The min..max of the finite values; lo > hi (infinite) when there is none.
+std::pair<double, double> finite_range(const std::vector<double>& values);
+// The range colour mapping uses: the given one, else the finite scalars' (0..1 if none is).
 std::pair<double, double> scalar_range(const RenderStyle& style, const Particles& particles);
 
 }  // namespace vki

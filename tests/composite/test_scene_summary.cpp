@@ -20,8 +20,9 @@ Particles rank_particles(int rank) {
   } else if (rank == 1) {  // float32 10^6 out: a step of 1/16 against radii of 0.5
     p.spheres = {{1e6, 0, 0, 0.5}, {1e6 + 1, 0, 0, 0.5}, {NAN, 0, 0, 0.5}};
     p.input_was_float32 = true;
-  } else if (rank == 2) {  // float32 near the origin: ample precision
+  } else if (rank == 2) {  // float32 near the origin: ample precision; no finite scalar
     p.spheres = {{0, 2, 0, 0.01}};
+    p.scalar = {NAN};
     p.input_was_float32 = true;
   }  // rank 3 holds nothing and abstains
   return p;
@@ -45,7 +46,7 @@ TEST(SceneSummary, EveryRankAgreesOnTheWholeScene) {
     EXPECT_EQ(s[r].bounds.lo, glm::dvec3(-0.5, -0.5, -0.5));
     EXPECT_EQ(s[r].bounds.hi, glm::dvec3(1e6 + 1.5, 2.01, 0.5));
     EXPECT_FALSE(s[r].all_have_scalar) << "ranks 1 and 2 hold particles without one";
-    EXPECT_EQ(s[r].scalar, std::make_pair(2.0, 3.0));
+    EXPECT_EQ(s[r].scalar, std::make_pair(2.0, 3.0)) << "rank 2's NaN scalar widens nothing";
     ASSERT_TRUE(s[r].float32.has_value());
     EXPECT_EQ(s[r].float32->largest_coordinate, 1e6 + 1) << "the NaN sphere is not drawable";
     EXPECT_EQ(s[r].float32->position_step, 0.0625);
