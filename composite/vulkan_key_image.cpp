@@ -40,12 +40,12 @@ void VulkanKeyImage::receive(Region region, std::span<const std::byte> message,
   scratch_.resize(n);
   codec.decode(message, scratch_);
   if (mode == ReceiveMode::Copy) {
-    keys_.upload(std::as_bytes(std::span(scratch_)), offset(region));
+    keys_.upload(std::as_bytes(std::span(scratch_)), upload_, offset(region));
     return;
   }
   if (!incoming_ || incoming_.size() < n * 8)
     incoming_ = vk::Buffer(context_, n * 8, vk::MemoryIntent::DeviceLocal);
-  incoming_.upload(std::as_bytes(std::span(scratch_)));
+  incoming_.upload(std::as_bytes(std::span(scratch_)), upload_);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     record_combine(context_, cb, keys_.address() + offset(region), incoming_.address(),
                    static_cast<uint32_t>(n));
@@ -59,7 +59,7 @@ void VulkanKeyImage::quantize(const PixelCodec& codec) {
   scratch_.resize(uint64_t{width_} * height_);
   keys_.read(std::as_writable_bytes(std::span(scratch_)), readback_);
   codec.quantize(scratch_);
-  keys_.upload(std::as_bytes(std::span(scratch_)));
+  keys_.upload(std::as_bytes(std::span(scratch_)), upload_);
 }
 
 DepthRange VulkanKeyImage::depth_range() {

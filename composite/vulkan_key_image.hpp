@@ -35,6 +35,7 @@ class VulkanKeyImage : public KeyImage {
   uint32_t width_, height_;
   vk::Buffer incoming_;  // device copy of the last received region
   vk::Buffer readback_;  // staging of this image's reads, kept from one read to the next
+  vk::Buffer upload_;    // and of its uploads: one allocation a frame, not one per message
   std::vector<uint64_t> scratch_;
 };
 

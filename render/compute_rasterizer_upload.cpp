@@ -121,7 +121,8 @@ void ComputeRasterizer::upload(const Particles& particles, const FrameRequest& r
     if (!particles.global_index.empty()) {
       vk::reserve(context_, b.ids, std::max<uint64_t>(count, 1) * sizeof(uint32_t),
                   vk::MemoryIntent::DeviceLocal);
-      b.ids.upload(std::as_bytes(std::span(particles.global_index).subspan(first, count)));
+      b.ids.upload(std::as_bytes(std::span(particles.global_index).subspan(first, count)),
+                   staging_);
       chunk.ids = b.ids.address();
     }
     chunks_.push_back(chunk);

@@ -139,33 +139,32 @@ void Buffer::release() {
 }
 
 void Buffer::upload(std::span<const std::byte> bytes, VkDeviceSize offset) {
-  VKI_REQUIRE(
-      offset + bytes.size() <= size_, Error,
-      "upload of " << bytes.size() << " bytes at " << offset << " overruns a buffer of " << size_);
-  if (bytes.empty()) return;
-  if (mapped_) {
-    parallel_copy(static_cast<std::byte*>(mapped_) + offset, bytes.data(), bytes.size());
-    return;
-  }
-  Buffer staging(*context_, std::min<VkDeviceSize>(bytes.size(), kStagingChunk),
-                 MemoryIntent::Upload);
-  copy_through(staging, offset, bytes.size(), [&](std::span<std::byte> chunk, VkDeviceSize at) {
-    parallel_copy(chunk.data(), bytes.data() + at, chunk.size());
-  });
+  Buffer staging;
+  upload(bytes, staging, offset);
 }
 
-void Buffer::upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging) {
-  VKI_REQUIRE(size <= size_, Error,
-              "upload of " << size << " bytes overruns a buffer of " << size_);
+void Buffer::upload(std::span<const std::byte> bytes, Buffer& staging, VkDeviceSize offset) {
+  upload_generated(
+      bytes.size(),
+      [&](std::span<std::byte> chunk, VkDeviceSize at) {
+        parallel_copy(chunk.data(), bytes.data() + at, chunk.size());
+      },
+      staging, offset);
+}
+
+void Buffer::upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging,
+                              VkDeviceSize offset) {
+  VKI_REQUIRE(offset + size <= size_, Error,
+              "upload of " << size << " bytes at " << offset << " overruns a buffer of " << size_);
   if (size == 0) return;
   if (mapped_) {
-    fill(std::span(static_cast<std::byte*>(mapped_), size), 0);
+    fill(std::span(static_cast<std::byte*>(mapped_) + offset, size), 0);
     return;
   }
   const VkDeviceSize chunk = std::min<VkDeviceSize>(size, kStagingChunk);
-  if (!staging || staging.mapped() == nullptr || staging.size() < chunk)
+  if (!staging || staging.intent_ != MemoryIntent::Upload || staging.size() < chunk)
     staging = Buffer(*context_, chunk, MemoryIntent::Upload);
-  copy_through(staging, 0, size, fill);
+  copy_through(staging, offset, size, fill);
 }
 
 void Buffer::copy_through(Buffer& staging, VkDeviceSize offset, VkDeviceSize size,

@@ -40,11 +40,15 @@ class Buffer {
 
   // Copies bytes into / out of the buffer at `offset`, through a staging buffer if needed.
   void upload(std::span<const std::byte> bytes, VkDeviceSize offset = 0);
-  // Writes the first `size` bytes by calling fill(chunk, offset of the chunk) over consecutive
-  // chunks that lie straight in mapped memory or in `staging` (an Upload buffer the caller
-  // keeps between calls), so large arrays are produced in place, never copied whole first.
+  // The same through `staging`, an Upload buffer the caller keeps between uploads (replaced
+  // when it is not one, or too small), as `read` below.
+  void upload(std::span<const std::byte> bytes, Buffer& staging, VkDeviceSize offset = 0);
+  // Writes `size` bytes from `offset` on by calling fill(chunk, offset of the chunk in those
+  // bytes) over consecutive chunks that lie straight in mapped memory or in `staging` (kept as
+  // above), so large arrays are produced in place, never copied whole first.
   using Fill = std::function<void(std::span<std::byte> chunk, VkDeviceSize offset)>;
-  void upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging);
+  void upload_generated(VkDeviceSize size, const Fill& fill, Buffer& staging,
+                        VkDeviceSize offset = 0);
   void read(std::span<std::byte> bytes, VkDeviceSize offset = 0) const;
   // The same through `staging`, kept by the caller between reads (replaced when it is not a
   // large enough Readback buffer): allocating pinned host memory per frame costs more than the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <numeric>
 
 #include "tests/support/test_context.hpp"
@@ -50,6 +51,28 @@ TEST_F(VkCore, LargeOddCopiesRoundTripOnEveryCore) {
     vk::Buffer staging;
     buffer.read(back, staging, offset);
     EXPECT_TRUE(back == data);
+  }
+}
+
+// A caller's staging buffers are made once and kept (a pinned allocation per copy costs more
+// than the copy); memory the host sees needs none.
+TEST_F(VkCore, StagingBuffersAreKeptBetweenCopies) {
+  std::vector<uint64_t> data(70000), back(data.size());
+  for (vk::MemoryIntent intent : {vk::MemoryIntent::DeviceLocal, vk::MemoryIntent::Upload}) {
+    vk::Buffer buffer(context(), data.size() * 8 + 8, intent), up, down;
+    std::iota(data.begin(), data.end(), 3ull << 40);
+    buffer.upload(std::as_bytes(std::span(data)), up, 8);
+    buffer.read(std::as_writable_bytes(std::span(back)), down, 8);
+    EXPECT_EQ(back, data);
+    const VkBuffer up_handle = up.handle(), down_handle = down.handle();
+    EXPECT_EQ(bool(up), !buffer.host_visible());
+    EXPECT_EQ(bool(down), !buffer.host_visible());
+    std::iota(data.begin(), data.end(), 5ull << 40);
+    buffer.upload(std::as_bytes(std::span(data).first(1000)), up, 8);
+    buffer.read(std::as_writable_bytes(std::span(back).first(1000)), down, 8);
+    EXPECT_TRUE(std::equal(back.begin(), back.begin() + 1000, data.begin()));
+    EXPECT_EQ(up.handle(), up_handle) << "a smaller upload reuses its staging";
+    EXPECT_EQ(down.handle(), down_handle) << "a smaller read reuses its staging";
   }
 }
 
