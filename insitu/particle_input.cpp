@@ -47,25 +47,33 @@ void check_array(const char* name, const vki_array& a, uint64_t count, size_t el
     fail(std::string("particles.") + name + ": count x stride overflows the address space");
 }
 
-template <class T>
+// Reads component `component` of `elements` per entry into store(i, value) for every particle.
+template <class T, class Store>
 void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t count,
-                    double Sphere::*field, std::vector<Sphere>& out) {
+                    const Store& store) {
   const std::byte* p = static_cast<const std::byte*>(a.data) + offset;
   const size_t stride = a.stride ? a.stride : packed;
   for (uint64_t i = 0; i < count; ++i, p += stride) {
     T value;
     std::memcpy(&value, p, sizeof value);
-    out[i].*field = static_cast<double>(value);
+    store(i, static_cast<double>(value));
   }
 }
 
+template <class Store>
 void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
-               double Sphere::*field, std::vector<Sphere>& out) {
+               const Store& store) {
   const size_t size = element_size(raw_enum(a.type));
   if (raw_enum(a.type) == VKI_FLOAT32)
-    read_component<float>(a, component * size, elements * size, count, field, out);
+    read_component<float>(a, component * size, elements * size, count, store);
   else
-    read_component<double>(a, component * size, elements * size, count, field, out);
+    read_component<double>(a, component * size, elements * size, count, store);
+}
+
+// Into one field of every sphere.
+void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
+               double Sphere::*field, std::vector<Sphere>& out) {
+  read_into(a, component, elements, count, [&](uint64_t i, double v) { out[i].*field = v; });
 }
 
 }  // namespace
@@ -117,11 +125,8 @@ void read_particles(const vki_particle_arrays& p, Particles& out) {
   }
   out.scalar.clear();
   if (!present(p.scalar)) return;
-  // The scalar goes through a Sphere field too, so every type and stride reads one way.
-  std::vector<Sphere> scalar(n);
-  read_into(p.scalar, 0, 1, n, &Sphere::x, scalar);
   out.scalar.resize(n);
-  for (uint64_t i = 0; i < n; ++i) out.scalar[i] = scalar[i].x;
+  read_into(p.scalar, 0, 1, n, [&](uint64_t i, double v) { out.scalar[i] = v; });
 }
 
 void check_allocation(uint64_t count, int type, int layout, int memory) {
