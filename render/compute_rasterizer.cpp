@@ -1,6 +1,7 @@
 #include "render/compute_rasterizer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #include "render/key.hpp"
@@ -454,11 +455,14 @@ void ComputeRasterizer::read_rgba(std::vector<uint32_t>& rgba) {
 void ComputeRasterizer::read_ids(Frame& frame) {
   Clock::time_point start = Clock::now();
   const uint64_t pixels = uint64_t{frame.width} * frame.height;
-  std::vector<uint64_t> keys(pixels);
-  keys_.read(std::as_writable_bytes(std::span(keys)), readback_);
+  // The keys land in the ID image itself (8 bytes each) and become IDs in place: no
+  // frame-sized temporary.
   frame.ids.resize(pixels);
-  for (uint64_t i = 0; i < pixels; ++i)
-    frame.ids[i] = keys[i] == kBackgroundKey ? -1 : int64_t{key_payload(keys[i])};
+  keys_.read(std::as_writable_bytes(std::span(frame.ids)), readback_);
+  for (int64_t& id : frame.ids) {
+    const uint64_t key = std::bit_cast<uint64_t>(id);
+    id = key == kBackgroundKey ? -1 : int64_t{key_payload(key)};
+  }
   frame.timings.readback_ms += ms_since(start);
 }
 
