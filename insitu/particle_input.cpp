@@ -1,10 +1,12 @@
 #include "insitu/particle_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
 #include "insitu/api_error.hpp"
+#include "util/parallel.hpp"
 
 namespace vki::insitu {
 namespace {
@@ -47,13 +49,14 @@ void check_array(const char* name, const vki_array& a, uint64_t count, size_t el
     fail(std::string("particles.") + name + ": count x stride overflows the address space");
 }
 
-// Reads component `component` of `elements` per entry into store(i, value) for every particle.
+// Reads component `component` of `elements` per entry of particles [first, end) into
+// store(i, value).
 template <class T, class Store>
-void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t count,
+void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t first, uint64_t end,
                     const Store& store) {
-  const std::byte* p = static_cast<const std::byte*>(a.data) + offset;
   const size_t stride = a.stride ? a.stride : packed;
-  for (uint64_t i = 0; i < count; ++i, p += stride) {
+  const std::byte* p = static_cast<const std::byte*>(a.data) + offset + first * stride;
+  for (uint64_t i = first; i < end; ++i, p += stride) {
     T value;
     std::memcpy(&value, p, sizeof value);
     store(i, static_cast<double>(value));
@@ -61,19 +64,13 @@ void read_component(const vki_array& a, size_t offset, size_t packed, uint64_t c
 }
 
 template <class Store>
-void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
+void read_into(const vki_array& a, size_t component, size_t elements, uint64_t first, uint64_t end,
                const Store& store) {
   const size_t size = element_size(raw_enum(a.type));
   if (raw_enum(a.type) == VKI_FLOAT32)
-    read_component<float>(a, component * size, elements * size, count, store);
+    read_component<float>(a, component * size, elements * size, first, end, store);
   else
-    read_component<double>(a, component * size, elements * size, count, store);
-}
-
-// Into one field of every sphere.
-void read_into(const vki_array& a, size_t component, size_t elements, uint64_t count,
-               double Sphere::*field, std::vector<Sphere>& out) {
-  read_into(a, component, elements, count, [&](uint64_t i, double v) { out[i].*field = v; });
+    read_component<double>(a, component * size, elements * size, first, end, store);
 }
 
 }  // namespace
@@ -109,24 +106,28 @@ void read_particles(const vki_particle_arrays& p, Particles& out) {
     return;
   }
   out.input_was_float32 = raw_enum((present(p.xyz) ? p.xyz : p.x).type) == VKI_FLOAT32;
-  if (present(p.xyz)) {
-    read_into(p.xyz, 0, 3, n, &Sphere::x, out.spheres);
-    read_into(p.xyz, 1, 3, n, &Sphere::y, out.spheres);
-    read_into(p.xyz, 2, 3, n, &Sphere::z, out.spheres);
-  } else {
-    read_into(p.x, 0, 1, n, &Sphere::x, out.spheres);
-    read_into(p.y, 0, 1, n, &Sphere::y, out.spheres);
-    read_into(p.z, 0, 1, n, &Sphere::z, out.spheres);
-  }
-  if (present(p.radius)) {
-    read_into(p.radius, 0, 1, n, &Sphere::radius, out.spheres);
-  } else {
-    for (Sphere& s : out.spheres) s.radius = p.constant_radius;
-  }
-  out.scalar.clear();
-  if (!present(p.scalar)) return;
-  out.scalar.resize(n);
-  read_into(p.scalar, 0, 1, n, [&](uint64_t i, double v) { out.scalar[i] = v; });
+  const bool aos = present(p.xyz), radii = present(p.radius), scalars = present(p.scalar);
+  out.scalar.resize(scalars ? n : 0);
+  const auto field = [&](double Sphere::*f) {
+    return [&out, f](uint64_t i, double v) { out.spheres[i].*f = v; };
+  };
+  // On every core, in blocks whose spheres stay in cache while their four fields are written:
+  // one pass over the spheres' memory, not four.
+  constexpr uint64_t kBlock = 4096;
+  parallel_for(n, [&](uint64_t begin, uint64_t end) {
+    for (uint64_t first = begin; first < end; first += kBlock) {
+      const uint64_t last = std::min(end, first + kBlock);
+      read_into(aos ? p.xyz : p.x, 0, aos ? 3 : 1, first, last, field(&Sphere::x));
+      read_into(aos ? p.xyz : p.y, aos ? 1 : 0, aos ? 3 : 1, first, last, field(&Sphere::y));
+      read_into(aos ? p.xyz : p.z, aos ? 2 : 0, aos ? 3 : 1, first, last, field(&Sphere::z));
+      if (radii)
+        read_into(p.radius, 0, 1, first, last, field(&Sphere::radius));
+      else
+        for (uint64_t i = first; i < last; ++i) out.spheres[i].radius = p.constant_radius;
+      if (scalars)
+        read_into(p.scalar, 0, 1, first, last, [&](uint64_t i, double v) { out.scalar[i] = v; });
+    }
+  });
 }
 
 void check_allocation(uint64_t count, int type, int layout, int memory) {

@@ -4,6 +4,13 @@ vkinsitu_vulkan_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE vkinsitu_insitu)
 vkinsitu_vulkan_test(test_background_write test_background_write.cpp)
 target_link_libraries(test_background_write PRIVATE vkinsitu_insitu)
+# The array reader alone, built from its sources: the library exports only the C API.
+add_executable(test_particle_input test_particle_input.cpp
+               ${PROJECT_SOURCE_DIR}/insitu/particle_input.cpp)
+target_include_directories(test_particle_input PRIVATE ${PROJECT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_particle_input PRIVATE vkinsitu_io GTest::gtest_main)
+gtest_discover_tests(test_particle_input)
 
 set(_env VKINSITU_VALIDATION=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
 if(VKINSITU_SANITIZE)
