@@ -206,8 +206,9 @@ int run(Transport& t, const RenderFlags& f) {
   }
 #endif
   PlacedTransport composite_transport(messaging, placement);
-  SortLastFrame out =
-      render_sort_last(composite_transport, *context, *rasterizer, share, request, options);
+  SortLastWorkspace workspace;  // one frame: nothing to keep it for
+  SortLastFrame out = render_sort_last(composite_transport, *context, *rasterizer, share, request,
+                                       options, workspace);
   collectively(t, "the Vulkan validation layer", [&] {
     VKI_REQUIRE(context->validation_messages() == 0, Error,
                 context->validation_messages() << " validation message(s); see above");

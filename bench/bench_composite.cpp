@@ -68,24 +68,25 @@ struct Sweep {
   int repeat = 5;
 };
 
-// Rank `rank`'s composite of its keys with the combine named `combine`.
+// Rank `rank`'s composite of its keys with the combine named `combine`, working in `workspace`
+// (kept from one repetition to the next, as a rank keeps it from frame to frame).
 CompositeStats composite_rank(vk::Context& context, Transport& t, const std::string& combine,
                               const KeyCompositor& cuda, const std::vector<uint64_t>& keys,
-                              vk::Buffer& device_keys, Extent size,
-                              const CompositeOptions& options) {
+                              vk::Buffer& device_keys, Extent size, const CompositeOptions& options,
+                              SortLastWorkspace& workspace) {
   if (combine == "cpu") {
     CpuKeyImage image(size.width, size.height, keys);
     t.all_gather("start");  // time the composite, not the set-up
-    return run_composite(t, image, options);
+    return run_composite(t, image, options, workspace.messages);
   }
   device_keys.upload(std::as_bytes(std::span(keys)));
   if (combine == "cuda") {
     t.all_gather("start");
-    return cuda.run(t, device_keys, size.width, size.height, options, false);
+    return cuda.run(t, device_keys, size.width, size.height, options, workspace.messages, false);
   }
-  VulkanKeyImage image(context, device_keys, size.width, size.height);
+  VulkanKeyImage image(context, device_keys, size.width, size.height, workspace.vulkan);
   t.all_gather("start");
-  return run_composite(t, image, options);
+  return run_composite(t, image, options, workspace.messages);
 }
 
 void sweep(vk::Context& context, const Particles& all, const Sweep& plan) {
@@ -110,6 +111,7 @@ void sweep(vk::Context& context, const Particles& all, const Sweep& plan) {
           for (const std::string& combine : plan.combines) {
             std::vector<double> ms;
             uint64_t bytes = 0;
+            std::vector<SortLastWorkspace> workspaces(ranks);
             for (int i = 0; i < repeat; ++i) {
               std::vector<double> rank_ms(ranks);
               std::vector<uint64_t> rank_bytes(ranks);
@@ -117,8 +119,9 @@ void sweep(vk::Context& context, const Particles& all, const Sweep& plan) {
                 CompositeOptions options;
                 options.strategy = strategy;
                 options.codec = codec;
-                CompositeStats stats = composite_rank(context, t, combine, cuda, images[t.rank()],
-                                                      device_keys[t.rank()], size, options);
+                CompositeStats stats =
+                    composite_rank(context, t, combine, cuda, images[t.rank()],
+                                   device_keys[t.rank()], size, options, workspaces[t.rank()]);
                 rank_ms[t.rank()] = stats.total_ms;
                 rank_bytes[t.rank()] = stats.bytes_sent();
               });
@@ -132,6 +135,7 @@ void sweep(vk::Context& context, const Particles& all, const Sweep& plan) {
                                   {"strategy", strategy_name(strategy)},
                                   {"codec", codec_name(codec)},
                                   {"combine", combine},
+                                  {"first_ms", ms.front()},  // workspaces allocated here
                                   {"median_ms", median(ms)},
                                   {"max_bytes_sent_per_rank", bytes}};
             std::printf("%s\n", row.dump().c_str());
@@ -204,7 +208,8 @@ void wire(vk::Context& context, const Particles& all, Extent size, int ranks) {
         CompositeOptions options;
         options.strategy = Strategy::BinarySwap;
         options.codec = codec;
-        CompositeStats stats = run_composite(t, image, options);
+        CompositeBuffers buffers;
+        CompositeStats stats = run_composite(t, image, options, buffers);
         static std::mutex mutex;
         std::lock_guard lock(mutex);
         total += stats.bytes_sent();

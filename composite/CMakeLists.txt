@@ -11,6 +11,7 @@ add_library(vkinsitu_composite STATIC
   transport.cpp
   local_transport.cpp
   key_image.cpp
+  composite_buffers.cpp
   executor.cpp
   partition.cpp
   placed_transport.cpp

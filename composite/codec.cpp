@@ -228,7 +228,15 @@ void PixelCodec::quantize(std::span<uint64_t> keys) const {
 size_t PixelCodec::encode(std::span<const uint64_t> keys, std::vector<std::byte>& out) const {
   const size_t start = out.size();
   out.resize(start + max_encoded_bytes(keys.size()));
-  std::byte* at = out.data() + start;
+  const size_t written = encode(keys, std::span(out).subspan(start));
+  out.resize(start + written);
+  return written;
+}
+
+size_t PixelCodec::encode(std::span<const uint64_t> keys, std::span<std::byte> out) const {
+  VKI_REQUIRE(out.size() >= max_encoded_bytes(keys.size()), Error,
+              "encode: " << out.size() << " bytes may not hold " << keys.size() << " keys");
+  std::byte* at = out.data();
   switch (codec_) {
     case Codec::Exact: {
       const auto raw = std::as_bytes(keys);
@@ -261,9 +269,7 @@ size_t PixelCodec::encode(std::span<const uint64_t> keys, std::vector<std::byte>
       break;
     }
   }
-  const size_t written = static_cast<size_t>(at - (out.data() + start));
-  out.resize(start + written);
-  return written;
+  return static_cast<size_t>(at - out.data());
 }
 
 void PixelCodec::decode(std::span<const std::byte> bytes, std::span<uint64_t> keys) const {

@@ -42,6 +42,9 @@ class PixelCodec {
   void quantize(std::span<uint64_t> keys) const;
   // Appends the encoding of `keys` to `out`; returns the number of bytes appended.
   size_t encode(std::span<const uint64_t> keys, std::vector<std::byte>& out) const;
+  // Writes the encoding into `out`, at least max_encoded_bytes(keys.size()) long; returns its
+  // length.
+  size_t encode(std::span<const uint64_t> keys, std::span<std::byte> out) const;
   // Decodes `bytes` (one encode() result) into exactly `keys.size()` keys; throws vki::Error if
   // the bytes are malformed or the wrong length.
   void decode(std::span<const std::byte> bytes, std::span<uint64_t> keys) const;

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <memory>
 #include <string>
 
@@ -33,40 +32,42 @@ DepthRange agree_depth_range(Transport& transport, KeyImage& image) {
 }
 
 // Host messages, for host transports over any combine backend: the keys of a sent region are
-// read out and encoded here; received messages go to KeyImage::receive.
+// read out and encoded here; received messages go to KeyImage::receive. Exact messages are the
+// keys themselves, so they are read straight into the message.
 class HostMessages : public MessageStore {
  public:
-  explicit HostMessages(KeyImage& image) : image_(image) {}
-  std::span<std::byte> receive_buffer(size_t bytes) override {
-    return buffers_.emplace_back(bytes);
+  HostMessages(KeyImage& image, CompositeBuffers& buffers) : image_(image), buffers_(buffers) {
+    buffers_.recycle();  // a composite that threw left its last round's buffers taken
   }
+  std::span<std::byte> receive_buffer(size_t bytes) override { return buffers_.take_bytes(bytes); }
   std::span<const std::byte> encode(Region region, const PixelCodec& codec,
                                     bool skip_background) override {
-    keys_.resize(image_.pixels(region));
-    image_.read(region, keys_);
-    std::vector<std::byte>& out = buffers_.emplace_back();
-    bool background = skip_background && std::all_of(keys_.begin(), keys_.end(), [](uint64_t k) {
-                        return k == kBackgroundKey;
-                      });
-    if (!background) codec.encode(keys_, out);
-    return out;
+    std::span<uint64_t> keys = buffers_.take_keys(image_.pixels(region));
+    image_.read(region, keys);
+    if (skip_background &&
+        std::all_of(keys.begin(), keys.end(), [](uint64_t k) { return k == kBackgroundKey; }))
+      return {};
+    if (codec.codec() == Codec::Exact) return std::as_bytes(keys);
+    std::span<std::byte> out = buffers_.take_bytes(codec.max_encoded_bytes(keys.size()));
+    return out.first(codec.encode(keys, out));
   }
   void receive(Region region, std::span<const std::byte> message, const PixelCodec& codec,
                ReceiveMode mode) override {
     image_.receive(region, message, codec, mode);
   }
-  void end_round() override { buffers_.clear(); }
+  void end_round() override { buffers_.recycle(); }
 
  private:
   KeyImage& image_;
-  std::deque<std::vector<std::byte>> buffers_;  // a deque: spans into it stay valid as it grows
-  std::vector<uint64_t> keys_;
+  CompositeBuffers& buffers_;
 };
 
 // The messages a transport can carry: host ones, or the backend's device messages for a GPU
 // transport; a backend without them is an error on every rank.
-std::unique_ptr<MessageStore> message_store(Transport& transport, KeyImage& image) {
-  if (transport.memory() == MessageMemory::Host) return std::make_unique<HostMessages>(image);
+std::unique_ptr<MessageStore> message_store(Transport& transport, KeyImage& image,
+                                            CompositeBuffers& buffers) {
+  if (transport.memory() == MessageMemory::Host)
+    return std::make_unique<HostMessages>(image, buffers);
   std::unique_ptr<MessageStore> store;
   collectively(transport, "opening device messages", [&] {
     store = image.device_messages();
@@ -171,7 +172,7 @@ Strategy strategy_for(const Transport& transport, const CompositeOptions& option
 }
 
 CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& asked,
-                             bool image_is_empty) {
+                             CompositeBuffers& buffers, bool image_is_empty) {
   Clock::time_point start = Clock::now();
   CompositeOptions options = asked;
   options.strategy = strategy_for(transport, asked);
@@ -188,7 +189,7 @@ CompositeStats run_composite(Transport& transport, KeyImage& image, const Compos
   PixelCodec codec(options.codec, range);
   if (options.codec == Codec::Compact) image.quantize(codec);
 
-  std::unique_ptr<MessageStore> messages = message_store(transport, image);
+  std::unique_ptr<MessageStore> messages = message_store(transport, image, buffers);
   CompositeStats stats;
   stats.participants = static_cast<int>(active.size());
   // Auto without a latency-bound transport is radix-k with automatic factors (schedule.hpp).

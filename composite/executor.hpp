@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "composite/codec.hpp"
+#include "composite/composite_buffers.hpp"
 #include "composite/key_image.hpp"
 #include "composite/schedule.hpp"
 #include "composite/transport.hpp"
@@ -49,9 +50,10 @@ struct CompositeStats {
 Strategy strategy_for(const Transport& transport, const CompositeOptions& options);
 
 // Collective over `transport`: every rank calls it with its own image of the same size.
+// Host messages live in `buffers`, which a rank compositing frame after frame keeps.
 // `image_is_empty` lets a rank that rendered nothing in view (known without reading the image
 // back) drop out of the schedule.
 CompositeStats run_composite(Transport& transport, KeyImage& image, const CompositeOptions& options,
-                             bool image_is_empty = false);
+                             CompositeBuffers& buffers, bool image_is_empty = false);
 
 }  // namespace vki::composite

@@ -69,6 +69,7 @@ class CpuKeyImage : public KeyImage {
   DepthRange depth_range() override;
 
   const std::vector<uint64_t>& keys() const { return keys_; }
+  std::vector<uint64_t> release_keys() { return std::move(keys_); }  // leaves the image unusable
 
  private:
   std::span<uint64_t> span(Region region);

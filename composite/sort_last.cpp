@@ -15,23 +15,25 @@ namespace {
 CompositeStats composite_keys(Transport& transport, vk::Context& context,
                               ComputeRasterizer& rasterizer, const FrameRequest& request,
                               const SortLastOptions& options, const CompositeOptions& composite,
-                              bool empty) {
+                              SortLastWorkspace& workspace, bool empty) {
   if (options.compositor.run)
     return options.compositor.run(transport, rasterizer.key_buffer(), request.width, request.height,
-                                  composite, empty);
+                                  composite, workspace.messages, empty);
   // One rank and a lossless codec: no message and nothing to combine, so the CPU backend need
   // not bring the keys to the host and back; the device image runs the empty schedule.
   const bool nothing_to_combine = transport.size() == 1 && composite.codec != Codec::Compact;
   if (options.backend == CombineBackend::Vulkan || nothing_to_combine) {
-    VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height);
-    return run_composite(transport, image, composite, empty);
+    VulkanKeyImage image(context, rasterizer.key_buffer(), request.width, request.height,
+                         workspace.vulkan);
+    return run_composite(transport, image, composite, workspace.messages, empty);
   }
-  const uint64_t pixels = uint64_t{request.width} * request.height;
-  std::vector<uint64_t> keys(pixels);
+  std::vector<uint64_t>& keys = workspace.host_keys;
+  keys.resize(uint64_t{request.width} * request.height);
   rasterizer.key_buffer().read(std::as_writable_bytes(std::span(keys)));
   CpuKeyImage image(request.width, request.height, std::move(keys));
-  CompositeStats stats = run_composite(transport, image, composite, empty);
+  CompositeStats stats = run_composite(transport, image, composite, workspace.messages, empty);
   rasterizer.key_buffer().upload(std::as_bytes(std::span(image.keys())));
+  keys = image.release_keys();
   return stats;
 }
 
@@ -98,7 +100,8 @@ namespace {
 // The frame once `load` has given the rasterizer this rank's particles.
 SortLastFrame render_loaded(Transport& transport, vk::Context& context,
                             ComputeRasterizer& rasterizer, const FrameRequest& request,
-                            const SortLastOptions& options, std::vector<uint32_t> rgba_storage,
+                            const SortLastOptions& options, SortLastWorkspace& workspace,
+                            std::vector<uint32_t> rgba_storage,
                             const std::function<void(Frame&)>& load) {
   agree_same(transport, "the frame settings", frame_settings(request, options));
   SortLastFrame out;
@@ -115,14 +118,14 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
   if (request.want_rgba || request.want_depth) {
     rasterizer.render_keys(request, Payload::Color, frame);
     out.color = composite_keys(transport, context, rasterizer, request, options, options.composite,
-                               frame.counts.in_view() == 0);
+                               workspace, frame.counts.in_view() == 0);
     if (decode_here) rasterizer.resolve(request, frame, options.rgba_readback);
   }
   if (request.want_ids) {
     CompositeOptions ids = options.composite;
     if (ids.codec == Codec::Compact) ids.codec = Codec::Sparse;
     rasterizer.render_keys(request, Payload::Id, frame);
-    out.ids = composite_keys(transport, context, rasterizer, request, options, ids,
+    out.ids = composite_keys(transport, context, rasterizer, request, options, ids, workspace,
                              frame.counts.in_view() == 0);
     if (decode_here) rasterizer.read_ids(frame);
   }
@@ -153,16 +156,18 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
                                const FrameRequest& request, const SortLastOptions& options,
-                               std::vector<uint32_t> rgba_storage) {
-  return render_loaded(transport, context, rasterizer, request, options, std::move(rgba_storage),
+                               SortLastWorkspace& workspace, std::vector<uint32_t> rgba_storage) {
+  return render_loaded(transport, context, rasterizer, request, options, workspace,
+                       std::move(rgba_storage),
                        [&](Frame& frame) { rasterizer.upload(share, request, frame); });
 }
 
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const SharedSpheres& share,
                                const FrameRequest& request, const SortLastOptions& options,
-                               std::vector<uint32_t> rgba_storage) {
-  return render_loaded(transport, context, rasterizer, request, options, std::move(rgba_storage),
+                               SortLastWorkspace& workspace, std::vector<uint32_t> rgba_storage) {
+  return render_loaded(transport, context, rasterizer, request, options, workspace,
+                       std::move(rgba_storage),
                        [&](Frame& frame) { rasterizer.use_shared(share, request, frame); });
 }
 

@@ -10,6 +10,7 @@
 
 #include "composite/executor.hpp"
 #include "composite/transport.hpp"
+#include "composite/vulkan_key_image.hpp"
 #include "render/compute_rasterizer.hpp"
 
 namespace vki::composite {
@@ -25,8 +26,19 @@ const char* combine_backend_name(CombineBackend backend);
 struct KeyCompositor {
   std::string name;
   std::function<CompositeStats(Transport& transport, vk::Buffer& keys, uint32_t width,
-                               uint32_t height, const CompositeOptions& options, bool empty)>
+                               uint32_t height, const CompositeOptions& options,
+                               CompositeBuffers& buffers, bool empty)>
       run;
+};
+
+// The host and staging memory of one rank's sort-last frames, kept by a caller that renders
+// frame after frame (and destroyed before the Vulkan context): a frame after the first then
+// allocates none of it. At 4096² it holds a few hundred MiB: the messages of the largest round,
+// and for the Vulkan combine a device and a staging copy of the largest received region.
+struct SortLastWorkspace {
+  CompositeBuffers messages;
+  VulkanKeyScratch vulkan;
+  std::vector<uint64_t> host_keys;  // the CPU combine's copy of the image
 };
 
 struct SortLastOptions {
@@ -61,18 +73,21 @@ std::string frame_settings(const FrameRequest& request, const SortLastOptions& o
 
 // Collective. `share` is this rank's particles (global_index set); every rank passes the same
 // request and options (checked: a disagreement is an error on every rank, before any exchange).
-// `rgba_storage` becomes the frame's RGBA vector, its capacity reused: a caller rendering frame
-// after frame passes an earlier frame's, so a large image's host memory is not faulted in again
-// each frame (glibc maps allocations above 32 MiB afresh every time).
+// The composite works in `workspace`. `rgba_storage` becomes the frame's RGBA vector, its
+// capacity reused: a caller rendering frame after frame passes an earlier frame's, so a large
+// image's host memory is not faulted in again each frame (glibc maps allocations above 32 MiB
+// afresh every time).
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const Particles& share,
                                const FrameRequest& request, const SortLastOptions& options,
+                               SortLastWorkspace& workspace,
                                std::vector<uint32_t> rgba_storage = {});
 // The same, rendering `share` in place (zero copy: ComputeRasterizer::use_shared). Its IDs are
 // local indices; the caller orders the buffers' writes before the call and acquires them.
 SortLastFrame render_sort_last(Transport& transport, vk::Context& context,
                                ComputeRasterizer& rasterizer, const SharedSpheres& share,
                                const FrameRequest& request, const SortLastOptions& options,
+                               SortLastWorkspace& workspace,
                                std::vector<uint32_t> rgba_storage = {});
 
 }  // namespace vki::composite

@@ -26,7 +26,8 @@ composite::KeyCompositor cuda_compositor(vk::Context& context) {
   compositor.name = "cuda";
   compositor.run = [&context, shared](composite::Transport& transport, vk::Buffer& keys,
                                       uint32_t width, uint32_t height,
-                                      const composite::CompositeOptions& options, bool empty) {
+                                      const composite::CompositeOptions& options,
+                                      composite::CompositeBuffers& buffers, bool empty) {
     std::unique_ptr<SharedKeyBuffer>* slot;
     {
       std::lock_guard lock(shared->mutex);
@@ -39,7 +40,7 @@ composite::KeyCompositor cuda_compositor(vk::Context& context) {
     composite::CompositeStats stats;
     {
       CudaKeyImage image(buffer->keys(), width, height);  // synchronizes its work when done
-      stats = composite::run_composite(transport, image, options, empty);
+      stats = composite::run_composite(transport, image, options, buffers, empty);
     }
     buffer->copy_to(keys);
     return stats;

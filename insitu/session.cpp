@@ -307,13 +307,14 @@ void Session::render_frame(int64_t step, vki_frame_stats& stats) {
     if (shared)
       cuda_->render(arrays_->count, request.style.scalar_range.value_or(std::pair{0.0, 1.0}),
                     [&](const SharedSpheres& spheres) {
-                      out = composite::render_sort_last(messages, *context_, *rasterizer_, spheres,
-                                                        request, options, rgba_storage());
+                      out =
+                          composite::render_sort_last(messages, *context_, *rasterizer_, spheres,
+                                                      request, options, workspace_, rgba_storage());
                     });
     else
 #endif
       out = composite::render_sort_last(messages, *context_, *rasterizer_, particles_, request,
-                                        options, rgba_storage());
+                                        options, workspace_, rgba_storage());
   } catch (const std::exception& e) {
     // Agreed failures arrive as CollectiveError; anything else is this rank's device failing.
     throw ApiError(status_of(e, VKI_ERROR_INVALID_ARGUMENT, VKI_ERROR_DEVICE),

@@ -60,6 +60,7 @@ class Session {
   Settings settings_;
   std::unique_ptr<vk::Context> context_;
   std::unique_ptr<ComputeRasterizer> rasterizer_;
+  composite::SortLastWorkspace workspace_;  // every frame's composite memory (before context_ goes)
   // Pipeline ggg: the CUDA device it combines on (made current on the thread of each frame), the
   // CUDA combine (its shared key buffers go before context_) and the cuda-ipc transport its
   // messages take (controlled over transport_).

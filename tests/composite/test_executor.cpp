@@ -61,6 +61,8 @@ TEST(Executor, EveryStrategyCodecAndRankCountGivesTheMinFold) {
                                    {Strategy::RadixK, {}},
                                    {Strategy::Auto, {}}};
   for (int ranks : {1, 2, 3, 4, 5, 6, 7, 8, 12, 19}) {
+    // Each rank keeps its buffers over every codec and strategy, as over frames.
+    std::vector<CompositeBuffers> buffers(ranks);
     for (Codec codec : {Codec::Exact, Codec::Sparse, Codec::Compact}) {
       std::vector<uint64_t> expected = expected_composite(ranks, w, h, codec);
       for (const Case& c : cases) {
@@ -71,7 +73,7 @@ TEST(Executor, EveryStrategyCodecAndRankCountGivesTheMinFold) {
           options.strategy = c.strategy;
           options.strategy_options.radix = c.radix;
           options.codec = codec;
-          CompositeStats stats = run_composite(t, image, options);
+          CompositeStats stats = run_composite(t, image, options, buffers[t.rank()]);
           if (t.rank() == 0) {
             root_keys = image.keys();
             EXPECT_EQ(stats.final_region, (Region{0, h}));
@@ -95,7 +97,8 @@ TEST(Executor, WithoutGatherEachRankOwnsItsRegion) {
       CompositeOptions options;
       options.strategy = Strategy::BinarySwap;
       options.gather = false;
-      CompositeStats stats = run_composite(t, image, options);
+      CompositeBuffers buffers;
+      CompositeStats stats = run_composite(t, image, options, buffers);
       std::lock_guard lock(mutex);
       for (uint32_t row = stats.final_region.row_begin; row < stats.final_region.row_end; ++row) {
         owners[row]++;
@@ -122,7 +125,8 @@ TEST(Executor, BackgroundRegionsTravelAsEmptyMessagesAndSparseSendsLess) {
       options.strategy = Strategy::DirectSend;
       options.codec = codec;
       options.gather = false;
-      CompositeStats stats = run_composite(t, image, options);
+      CompositeBuffers buffers;
+      CompositeStats stats = run_composite(t, image, options, buffers);
       std::lock_guard lock(mutex);
       (codec == Codec::Exact ? exact_bytes : sparse_bytes) += stats.bytes_sent();
       empty += stats.rounds[0].empty_messages_sent;
@@ -151,7 +155,8 @@ TEST(Executor, RanksWithEmptyImagesDropOut) {
           nothing ? std::vector<uint64_t>(w * h, kBackgroundKey) : synthetic_image(t.rank(), w, h));
       CompositeOptions options;
       options.strategy = strategy;
-      CompositeStats stats = run_composite(t, image, options, nothing);
+      CompositeBuffers buffers;
+      CompositeStats stats = run_composite(t, image, options, buffers, nothing);
       std::lock_guard lock(mutex);
       EXPECT_EQ(stats.participants, 4);
       if (nothing) {
@@ -188,10 +193,11 @@ TEST(Executor, AutoOverALatencyBoundTransportSendsTheFewestMessages) {
       CompositeOptions direct;
       direct.strategy = Strategy::DirectSend;
       EXPECT_EQ(strategy_for(t, direct), Strategy::DirectSend) << "only Auto is chosen for";
-      CompositeStats stats = run_composite(t, image, options);
+      CompositeBuffers buffers;
+      CompositeStats stats = run_composite(t, image, options, buffers);
       EXPECT_EQ(stats.strategy, Strategy::BinaryTree);
       CpuKeyImage again(w, h, synthetic_image(t.rank(), w, h));
-      EXPECT_EQ(run_composite(local, again, options).strategy, Strategy::RadixK);
+      EXPECT_EQ(run_composite(local, again, options, buffers).strategy, Strategy::RadixK);
       std::lock_guard lock(mutex);
       for (const RoundStats& round : stats.rounds) messages += round.messages_sent;
       if (t.rank() == 0) root_keys = image.keys();

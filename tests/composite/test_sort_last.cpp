@@ -30,14 +30,17 @@ FrameRequest make_request(const Particles& p) {
   return r;
 }
 
+// The root's frame; rank r works in workspaces[r], which the caller may keep over frames.
 Frame composite_frame(const Particles& all, const FrameRequest& request, int ranks,
-                      Partition partition, const SortLastOptions& options) {
+                      Partition partition, const SortLastOptions& options,
+                      std::vector<SortLastWorkspace>& workspaces) {
   Frame root;
   std::mutex mutex;
   run_local_ranks(ranks, [&](Transport& t) {
     ComputeRasterizer rasterizer(context());
     Particles share = take_share(all, partition, t.rank(), ranks);
-    SortLastFrame out = render_sort_last(t, context(), rasterizer, share, request, options);
+    SortLastFrame out = render_sort_last(t, context(), rasterizer, share, request, options,
+                                         workspaces.at(t.rank()));
     std::lock_guard lock(mutex);
     if (t.rank() == 0) {
       root = out.frame;
@@ -45,6 +48,12 @@ Frame composite_frame(const Particles& all, const FrameRequest& request, int ran
     }
   });
   return root;
+}
+
+Frame composite_frame(const Particles& all, const FrameRequest& request, int ranks,
+                      Partition partition, const SortLastOptions& options) {
+  std::vector<SortLastWorkspace> fresh(ranks);
+  return composite_frame(all, request, ranks, partition, options, fresh);
 }
 
 class SortLast : public ValidatedTest {};
@@ -65,6 +74,8 @@ TEST_F(SortLast, BitIdenticalToSingleRankRender) {
   int checked = 0;
   for (int ranks : {1, 2, 3, 4, 5, 6, 7, 8}) {
     {
+      // Kept over the cases, as over frames: every backend and codec reuses the others' memory.
+      std::vector<SortLastWorkspace> workspaces(ranks);
       for (Strategy strategy :
            {Strategy::DirectSend, Strategy::BinaryTree, Strategy::BinarySwap, Strategy::RadixK}) {
         for (Codec codec : {Codec::Exact, Codec::Sparse}) {
@@ -75,7 +86,7 @@ TEST_F(SortLast, BitIdenticalToSingleRankRender) {
           options.composite.strategy = strategy;
           options.composite.codec = codec;
           options.backend = (checked % 2) ? CombineBackend::Vulkan : CombineBackend::Cpu;
-          Frame f = composite_frame(all, request, ranks, partition, options);
+          Frame f = composite_frame(all, request, ranks, partition, options, workspaces);
           std::string what = std::string(strategy_name(strategy)) + " " + codec_name(codec) + " " +
                              partition_name(partition) + " " +
                              combine_backend_name(options.backend) +
@@ -90,6 +101,49 @@ TEST_F(SortLast, BitIdenticalToSingleRankRender) {
     }
   }
   EXPECT_EQ(checked, 8 * 4 * 2);
+}
+
+// Frames of changing size, codec and backend through the same workspaces give what fresh ones
+// give, and a frame the same as the last allocates nothing more.
+TEST_F(SortLast, WorkspacesKeptOverChangingFramesGiveTheImagesOfFreshOnes) {
+  Particles all = random_particles(400, 21);
+  struct Case {
+    uint32_t width, height;
+    Codec codec;
+    CombineBackend backend;
+  };
+  const Case cases[] = {{61, 43, Codec::Exact, CombineBackend::Vulkan},
+                        {150, 97, Codec::Sparse, CombineBackend::Vulkan},
+                        {33, 20, Codec::Compact, CombineBackend::Cpu},
+                        {150, 97, Codec::Exact, CombineBackend::Cpu},
+                        {61, 43, Codec::Compact, CombineBackend::Vulkan}};
+  const int ranks = 3;
+  std::vector<SortLastWorkspace> kept(ranks);
+  for (const Case& c : cases) {
+    FrameRequest request = make_request(all);
+    request.width = c.width;
+    request.height = c.height;
+    request.camera = fit_view(View::Iso, particle_bounds(all), c.width, c.height);
+    SortLastOptions options;
+    options.composite.strategy = Strategy::BinarySwap;
+    options.composite.codec = c.codec;
+    options.backend = c.backend;
+    const std::string what = std::to_string(c.width) + "x" + std::to_string(c.height) + " " +
+                             codec_name(c.codec) + " " + combine_backend_name(c.backend);
+    const Frame fresh = composite_frame(all, request, ranks, Partition::SlabX, options);
+    const Frame reused = composite_frame(all, request, ranks, Partition::SlabX, options, kept);
+    ASSERT_FALSE(fresh.rgba.empty()) << what;
+    EXPECT_EQ(reused.rgba, fresh.rgba) << what;
+    EXPECT_EQ(reused.ids, fresh.ids) << what;
+    EXPECT_EQ(0, std::memcmp(reused.depth.data(), fresh.depth.data(), fresh.depth.size() * 4))
+        << what;
+    std::vector<size_t> held;
+    for (const SortLastWorkspace& w : kept) held.push_back(w.messages.bytes_held());
+    composite_frame(all, request, ranks, Partition::SlabX, options, kept);
+    for (int r = 0; r < ranks; ++r)
+      EXPECT_EQ(kept[r].messages.bytes_held(), held[r]) << what << ": rank " << r << " grew";
+  }
+  EXPECT_GT(kept[0].messages.bytes_held(), 150u * 97 * 8 / 2) << "the root received halves";
 }
 
 TEST_F(SortLast, CompactStaysWithinItsErrorAndIsTheSameForEveryStrategy) {
@@ -140,7 +194,8 @@ TEST_F(SortLast, RanksThatDisagreeFailBeforeAnyExchange) {
       FrameRequest request = make_request(all);
       if (t.rank() == 1) request.width = 32;
       ComputeRasterizer rasterizer(context());
-      render_sort_last(t, context(), rasterizer, all, request, {});
+      SortLastWorkspace workspace;
+      render_sort_last(t, context(), rasterizer, all, request, {}, workspace);
     });
     FAIL() << "expected an error";
   } catch (const UsageError& e) {
@@ -177,7 +232,9 @@ TEST_F(SortLast, ARankThatDecodesNothingStillComposites) {
     run_local_ranks(3, [&](Transport& t) {
       ComputeRasterizer rasterizer(context());
       Particles share = take_share(all, Partition::SlabX, t.rank(), 3);
-      SortLastFrame out = render_sort_last(t, context(), rasterizer, share, request, options);
+      SortLastWorkspace workspace;
+      SortLastFrame out =
+          render_sort_last(t, context(), rasterizer, share, request, options, workspace);
       EXPECT_TRUE(out.frame.rgba.empty() && out.frame.depth.empty() && out.frame.ids.empty());
       EXPECT_FALSE(out.frame.timings.resolve_ms.has_value()) << "rank " << t.rank();
       EXPECT_EQ(out.totals.input, all.size());

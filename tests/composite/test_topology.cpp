@@ -120,7 +120,8 @@ TEST(Topology, APlacedTransportCompositesTheSameImage) {
       CpuKeyImage image(w, h, image_of(t.rank(), w, h));
       CompositeOptions options;
       options.strategy = s;
-      run_composite(placed, image, options);
+      CompositeBuffers buffers;
+      run_composite(placed, image, options, buffers);
       if (placed.rank() == 0) root = image.keys();
     });
     EXPECT_EQ(root, expected) << strategy_name(s);

@@ -109,14 +109,15 @@ TEST_P(CudaCombine, WholeCompositeMatchesCpuOnVirtualRanks) {
       for (bool on_gpu : {false, true}) {
         composite::run_local_ranks(ranks, [&](composite::Transport& t) {
           std::vector<uint64_t> keys = random_keys(100 + t.rank(), uint64_t{kWidth} * kHeight);
+          composite::CompositeBuffers buffers;
           if (on_gpu) {
             DeviceKeys device(keys);
             cuda::CudaKeyImage image(device.data(), kWidth, kHeight);
-            composite::run_composite(t, image, options);
+            composite::run_composite(t, image, options, buffers);
             gpu_result[t.rank()] = device.host();
           } else {
             CpuKeyImage image(kWidth, kHeight, std::move(keys));
-            composite::run_composite(t, image, options);
+            composite::run_composite(t, image, options, buffers);
             cpu_result[t.rank()] = image.keys();
           }
         });

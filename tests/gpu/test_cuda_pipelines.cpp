@@ -32,8 +32,9 @@ Frame composite_frame(const Particles& all, const FrameRequest& request, int ran
   run_local_ranks(ranks, [&](Transport& t) {
     ComputeRasterizer rasterizer(cuda_vulkan_context());
     Particles share = take_share(all, Partition::SlabX, t.rank(), ranks);
+    SortLastWorkspace workspace;
     SortLastFrame out =
-        render_sort_last(t, cuda_vulkan_context(), rasterizer, share, request, options);
+        render_sort_last(t, cuda_vulkan_context(), rasterizer, share, request, options, workspace);
     std::lock_guard lock(mutex);
     if (t.rank() == 0) root = out.frame;
   });

@@ -102,7 +102,8 @@ std::vector<uint64_t> composite(int ranks, Codec codec, Strategy strategy, bool 
     CompositeOptions options;
     options.codec = codec;
     options.strategy = strategy;
-    run_composite(device ? static_cast<Transport&>(claiming) : local, image, options);
+    CompositeBuffers buffers;
+    run_composite(device ? static_cast<Transport&>(claiming) : local, image, options, buffers);
     std::lock_guard lock(mutex);
     if (local.rank() == 0) root = image.keys();
   });
@@ -133,8 +134,9 @@ TEST(DeviceMessageSeam, AnImageWithoutDeviceMessagesIsRefusedOnEveryRank) {
   run_local_ranks(3, [&](Transport& local) {
     DeviceClaimingTransport claiming(local);
     CpuKeyImage image(8, 6, image_of(local.rank(), 8, 6));
+    CompositeBuffers buffers;
     try {
-      run_composite(claiming, image, CompositeOptions{});
+      run_composite(claiming, image, CompositeOptions{}, buffers);
     } catch (const CollectiveError& e) {
       std::lock_guard lock(mutex);
       errors[local.rank()] = e.what();
