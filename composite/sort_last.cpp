@@ -29,10 +29,10 @@ CompositeStats composite_keys(Transport& transport, vk::Context& context,
   }
   std::vector<uint64_t>& keys = workspace.host_keys;
   keys.resize(uint64_t{request.width} * request.height);
-  rasterizer.key_buffer().read(std::as_writable_bytes(std::span(keys)));
+  rasterizer.key_buffer().read(std::as_writable_bytes(std::span(keys)), workspace.vulkan.readback);
   CpuKeyImage image(request.width, request.height, std::move(keys));
   CompositeStats stats = run_composite(transport, image, composite, workspace.messages, empty);
-  rasterizer.key_buffer().upload(std::as_bytes(std::span(image.keys())));
+  rasterizer.key_buffer().upload(std::as_bytes(std::span(image.keys())), workspace.vulkan.upload);
   keys = image.release_keys();
   return stats;
 }

@@ -37,7 +37,7 @@ struct KeyCompositor {
 // and for the Vulkan combine a device and a staging copy of the largest received region.
 struct SortLastWorkspace {
   CompositeBuffers messages;
-  VulkanKeyScratch vulkan;
+  VulkanKeyScratch vulkan;          // its staging also serves the CPU combine's copies
   std::vector<uint64_t> host_keys;  // the CPU combine's copy of the image
 };
 
