@@ -198,7 +198,9 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
                                       bool tiles, bool occlusion, vk::Timestamps& timestamps) {
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
-  vkCmdFillBuffer(cb, keys_.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
+  // Only this image's keys: the buffer keeps the size of the largest image rendered so far.
+  const VkDeviceSize key_bytes = uint64_t{request.width} * request.height * sizeof(uint64_t);
+  vkCmdFillBuffer(cb, keys_.handle(), 0, key_bytes, 0xffffffffu);
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     if (c > 0)

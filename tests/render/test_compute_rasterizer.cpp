@@ -545,6 +545,19 @@ TEST_F(ComputeRasterizerTest, RepeatedRendersAreBitIdentical) {
   EXPECT_EQ(0, std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)));
 }
 
+// A rasterizer keeps its buffers at the largest image so far; a smaller frame after a larger one
+// clears and reads only its own keys, and gives what a fresh rasterizer gives.
+TEST_F(ComputeRasterizerTest, FramesOfChangingSizeGiveWhatFreshRasterizersGive) {
+  Particles p = random_particles(4000, 13);
+  ComputeRasterizer kept(context());
+  for (auto [w, h] : {std::pair{200u, 150u}, {61u, 43u}, {97u, 61u}, {200u, 150u}, {1u, 1u}}) {
+    FrameRequest r = full_request(p, w, h, View::Iso);
+    r.want_ids = true;
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    expect_same_frame(kept.render(p, r), ComputeRasterizer(context()).render(p, r));
+  }
+}
+
 // Readback::Later leaves the decoded colour on the device; read_rgba brings the same pixels.
 TEST_F(ComputeRasterizerTest, LaterReadbackGivesTheSamePixels) {
   Particles p = random_particles(3000, 4);
