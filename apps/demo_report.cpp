@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "io/float32_precision.hpp"
+
 namespace vki::apps {
 namespace {
 
@@ -14,11 +16,18 @@ double other_ms(const VisTotals& v) {
   return std::max(0.0, v.visualize_ms - v.prepare_ms - v.render_ms - v.composite_ms - v.write_ms);
 }
 
+// Whether the run's coarsest float32 rounding moved sphere edges visibly (the rule of
+// Float32Precision::degraded, which `vkinsitu render` warns by).
+bool float32_degraded(const VisTotals& v) {
+  return v.float32_step_per_radius > Float32Precision::kDegradedAbove;
+}
+
 // The coarsest float32 rounding of the run; null where the positions were float64.
 nlohmann::json float32_report(const VisTotals& v) {
   if (v.float32_step_per_radius == 0) return nullptr;
   return {{"position_step", v.float32_position_step},
-          {"step_per_radius", v.float32_step_per_radius}};
+          {"step_per_radius", v.float32_step_per_radius},
+          {"degraded", float32_degraded(v)}};
 }
 
 }  // namespace
@@ -77,8 +86,11 @@ void print_demo_table(const DemoReport& r) {
         hidden_vis_ms(r) / 1000, v.visualize_ms / 1000,
         100 * share(hidden_vis_ms(r), v.visualize_ms));
   if (v.float32_step_per_radius > 0)
-    std::printf("  float32 positions: rounded to steps of %.3g, %.3g of the mean radius\n",
-                v.float32_position_step, v.float32_step_per_radius);
+    std::printf("  float32 positions: rounded to steps of %.3g, %.3g of the mean radius: %s\n",
+                v.float32_position_step, v.float32_step_per_radius,
+                float32_degraded(v) ? "degraded (above 1%, sphere edges move; give float64 "
+                                      "positions or coordinates nearer the origin)"
+                                    : "not degraded (within 1%)");
   std::printf("  frames: %s/frame_*.png; video: %s\n", p.out_dir.c_str(), r.video.c_str());
 }
 

@@ -20,8 +20,9 @@ struct Float32Precision {
   double mean_radius = 0;         // of the drawable spheres
   // The step against the mean radius: above 1% the rounding visibly moves sphere edges
   // (`degraded`), and the remedy is float64 input or coordinates nearer the origin.
+  static constexpr double kDegradedAbove = 0.01;  // step_per_radius
   double step_per_radius() const { return position_step / mean_radius; }
-  bool degraded() const { return step_per_radius() > 0.01; }
+  bool degraded() const { return step_per_radius() > kDegradedAbove; }
   // Ranks compare their roundings by this: what an image lost is bounded by its worst share.
   bool coarser_than(const std::optional<Float32Precision>& other) const {
     return !other || step_per_radius() > other->step_per_radius();

@@ -17,3 +17,10 @@ if(VKINSITU_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(demo_mpi_np3 PROPERTIES TIMEOUT 300 LABELS "vulkan;mpi;demo"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
+
+# The closing report's verdicts, from apps/demo_report.cpp alone.
+add_executable(test_demo_report test_demo_report.cpp ${PROJECT_SOURCE_DIR}/apps/demo_report.cpp)
+target_link_libraries(test_demo_report PRIVATE vkinsitu_dem vkinsitu_io vkinsitu::vkinsitu
+                                               nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(test_demo_report PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_demo_report)
