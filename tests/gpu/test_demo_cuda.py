@@ -70,6 +70,10 @@ def main():
             if "float32 positions: rounded to steps of" not in r.stdout:
                 print("%s: the table does not report the float32 rounding\n%s" % (name, r.stdout))
                 return 1
+            # The DEM's box sits at the origin, its spheres far larger than float32's step there.
+            if "not degraded (within 1%)" not in r.stdout:
+                print("%s: the float32 rounding is not judged harmless\n%s" % (name, r.stdout))
+                return 1
             problem = check_frames(out)
             if problem:
                 print("%s: %s" % (name, problem))
