@@ -59,7 +59,7 @@ alternate_builds() {
 }
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests='Executor|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion|FrameTimings'
+  quick_tests='Executor|SortLast|Staging|ChangingSize|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion|FrameTimings'
   quick_tests=${QUICK_TESTS:-$quick_tests}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
