@@ -22,7 +22,7 @@ class CompositeBuffers {
   std::span<std::byte> take_bytes(size_t bytes);
   // Every buffer taken may be handed out again: the round that used them is over.
   void recycle() { taken_ = 0; }
-  // Host memory held, for reports.
+  // Host memory held (the tests check that a repeated frame adds none).
   size_t bytes_held() const;
 
  private:

@@ -33,8 +33,9 @@ struct KeyCompositor {
 
 // The host and staging memory of one rank's sort-last frames, kept by a caller that renders
 // frame after frame (and destroyed before the Vulkan context): a frame after the first then
-// allocates none of it. At 4096² it holds a few hundred MiB: the messages of the largest round,
-// and for the Vulkan combine a device and a staging copy of the largest received region.
+// allocates none of it. It holds the messages of the largest round and, for the Vulkan combine,
+// a device copy of the largest received region and (on a discrete GPU) its decoded keys and
+// staging: with 2 ranks at 4096², ~190 MiB on lavapipe, ~320 MiB of host memory on a GPU.
 struct SortLastWorkspace {
   CompositeBuffers messages;
   VulkanKeyScratch vulkan;          // its staging also serves the CPU combine's copies

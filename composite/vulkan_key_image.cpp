@@ -42,8 +42,7 @@ void VulkanKeyImage::receive(Region region, std::span<const std::byte> message,
     return;
   }
   vk::Buffer& incoming = scratch_.incoming;
-  if (!incoming || incoming.size() < n * 8)
-    incoming = vk::Buffer(context_, n * 8, vk::MemoryIntent::DeviceLocal);
+  vk::reserve(context_, incoming, n * 8, vk::MemoryIntent::DeviceLocal);
   decode_into(incoming, 0, n, message, codec);
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     record_combine(context_, cb, keys_.address() + offset(region), incoming.address(),
