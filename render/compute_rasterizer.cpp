@@ -108,10 +108,10 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
-  const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  cpu_device_ = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.renderer == Renderer::Compute && options.occlusion_culling != OcclusionCulling::Off) {
     const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
-                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
+                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device_);
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), pass1_constants());
@@ -127,23 +127,30 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
   return across * down <= glsl::kScreenBins;
 }
 
-bool ComputeRasterizer::screen_binned(const FrameRequest& request) const {
-  if (graphics_pass_ || particle_count_ == 0) return false;
-  if (options_.screen_bins != ScreenBins::Auto) return options_.screen_bins == ScreenBins::On;
-  return uint64_t{request.width} * request.height * sizeof(uint64_t) > kAutoBinnedKeyBytes;
-}
-
-bool ComputeRasterizer::shared_tiles(const FrameRequest& request) const {
-  return tile_pass_ && options_.shared_tiles == SharedTiles::On &&
-         shared_tiles_fit(request.width, request.height);
-}
-
-bool ComputeRasterizer::occlusion_culled(const FrameRequest& request, bool tiles) const {
-  // occluded_pass_ exists only for the compute renderer.
-  if (!occluded_pass_ || tiles || particle_count_ == 0) return false;
-  return options_.occlusion_culling == OcclusionCulling::On ||
-         double(particle_count_) >=
-             kAutoOcclusionParticlesPerPixel * request.width * request.height;
+// The measured `auto` rules (render/raster_options.hpp, docs/performance.md). Shared tiles run
+// only when asked for, in a binned frame, and occlusion culling never with them. Auto culling
+// needs as many particles as pixels' worth of kAutoOcclusionParticlesPerPixel, and on a GPU also
+// a key image too large for the cache, where the spheres it drops save scattered key traffic
+// (an H100 frame whose keys stay in cache took 1.6x as long culled). Auto bins give a large key
+// image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned).
+ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameRequest& request) const {
+  PassChoice choice;
+  if (graphics_pass_ || particle_count_ == 0) return choice;
+  const bool large_keys =
+      uint64_t{request.width} * request.height * sizeof(uint64_t) > kAutoBinnedKeyBytes;
+  const bool auto_bins = options_.screen_bins == ScreenBins::Auto && large_keys;
+  choice.tiles = (options_.screen_bins == ScreenBins::On || auto_bins) && tile_pass_ &&
+                 options_.shared_tiles == SharedTiles::On &&
+                 shared_tiles_fit(request.width, request.height);
+  // occluded_pass_ exists only for the compute renderer, and not with --occlusion-culling off.
+  if (occluded_pass_ && !choice.tiles)
+    choice.culled = options_.occlusion_culling == OcclusionCulling::On ||
+                    (double(particle_count_) >=
+                         kAutoOcclusionParticlesPerPixel * request.width * request.height &&
+                     (cpu_device_ || large_keys));
+  choice.binned =
+      choice.tiles || options_.screen_bins == ScreenBins::On || (auto_bins && !choice.culled);
+  return choice;
 }
 
 // Room for a third of a chunk's spheres (~11 bytes a particle), at most kMostSurvivors (1 GiB):
@@ -303,7 +310,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.splat_below =
       request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
-  const bool binned = screen_binned(request), tiles = binned && shared_tiles(request);
+  const auto [binned, tiles, occlusion] = choose_passes(request);
   if (binned) {
     vk::reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     vk::reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t),
@@ -326,7 +333,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
     }
   }
-  const bool occlusion = occlusion_culled(request, tiles);
   if (occlusion) {
     p.hiz_tiles_x = hiz_tiles(request).first;
     vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);

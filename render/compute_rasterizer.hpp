@@ -86,9 +86,11 @@ class ComputeRasterizer {
   void check_request(const FrameRequest& request) const;
   void prepare(const FrameRequest& request, uint64_t particles, uint64_t largest_chunk,
                Frame& frame);
-  bool screen_binned(const FrameRequest& request) const;
-  bool shared_tiles(const FrameRequest& request) const;
-  bool occlusion_culled(const FrameRequest& request, bool tiles) const;
+  // Which of pass 1's variants a frame runs (choose_passes).
+  struct PassChoice {
+    bool binned = false, tiles = false, culled = false;
+  };
+  PassChoice choose_passes(const FrameRequest& request) const;
   void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
                          size_t chunk, bool occlusion, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
@@ -108,6 +110,7 @@ class ComputeRasterizer {
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
+  bool cpu_device_ = false;                              // lavapipe: `auto` rules of their own
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;    // Renderer::Graphics only
   struct ChunkBuffers {                                  // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;

@@ -13,7 +13,8 @@ Renderer parse_renderer(const std::string& text);  // `--renderer compute|graphi
 
 // Whether the compute renderer's pass 1 reads the particles in screen-binned order
 // (shaders/common/screen_bins.glsl). Auto: when the key image exceeds kAutoBinnedKeyBytes, past
-// which scattered key accesses miss the GPU's cache (measured, docs/performance.md).
+// which scattered key accesses miss the GPU's cache, and the frame is not occlusion culled
+// (measured, docs/performance.md).
 enum class ScreenBins { Auto, On, Off };
 ScreenBins parse_screen_bins(const std::string& text);  // `--screen-bins auto|on|off`
 constexpr uint64_t kAutoBinnedKeyBytes = uint64_t{32} << 20;
@@ -32,8 +33,9 @@ DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred
 // sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
 // Never with shared tiles or the graphics renderer. Auto: on in frames of at least
 // kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x faster on
-// lavapipe (workgroup survivors) and 1.7x on an H200 at 100M @4096² (the survivor list;
-// docs/performance.md).
+// lavapipe (workgroup survivors); on GPUs (the survivor list) only where the key image also
+// exceeds kAutoBinnedKeyBytes: 1.27x faster at 100M @4096² on an H100, but 1.6x slower at 6M
+// @1024², whose keys stay in cache (docs/performance.md).
 enum class OcclusionCulling { Auto, On, Off };
 OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
 constexpr double kAutoOcclusionParticlesPerPixel = 0.5;

@@ -161,6 +161,15 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
   ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
   EXPECT_FALSE(ComputeRasterizer(context()).render(few, small).screen_binned);
   EXPECT_TRUE(ComputeRasterizer(context()).render(few, big).screen_binned);
+  // ... but not when culled, unless asked to.
+  const Frame culled =
+      ComputeRasterizer(context(), {.occlusion_culling = OcclusionCulling::On}).render(few, big);
+  EXPECT_TRUE(culled.occlusion_culled && !culled.screen_binned);
+  const Frame both = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
+                                                   .occlusion_culling = OcclusionCulling::On})
+                         .render(few, big);
+  EXPECT_TRUE(both.occlusion_culled && both.screen_binned);
+  expect_same_frame(culled, both);
   Scene s{"screen_binned", p, full_request(p, 97, 61, View::Front)};
   EXPECT_TRUE(check_scene(s, {.screen_bins = ScreenBins::On}).screen_binned);
   // Any bin count from one to the most gives the same image; 0 and more are refused.
@@ -415,9 +424,11 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                           .render(p, r);
   EXPECT_FALSE(tiles.occlusion_culled);
   EXPECT_EQ(tiles.counts.occluded, 0u);
-  // Auto: on from kAutoOcclusionParticlesPerPixel particles a pixel, on every device.
+  // Auto: on from kAutoOcclusionParticlesPerPixel particles a pixel, on a GPU only where the
+  // key image is too large for the cache (kAutoBinnedKeyBytes).
   ASSERT_GT(double(p.size()), kAutoOcclusionParticlesPerPixel * 173 * 131);
-  EXPECT_TRUE(ComputeRasterizer(context()).render(p, r).occlusion_culled);
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).occlusion_culled, cpu_device);
   FrameRequest sparse = full_request(p, 400, 400, View::Iso);
   ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
   EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
