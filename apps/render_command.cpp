@@ -114,7 +114,7 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--screen-bins", f->screen_bins,
                   "auto | on | off: compute renderer reads particles sorted by screen bin (auto: "
-                  "key images over 32 MiB)")
+                  "key images over 32 MiB, unless occlusion culled)")
       ->capture_default_str();
   cmd->add_option("--shared-tiles", f->shared_tiles,
                   "auto | on | off: binned frames draw in 64x64-pixel key tiles in shared memory "
@@ -126,7 +126,7 @@ Run add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--occlusion-culling", f->occlusion_culling,
                   "auto | on | off: draw a sample first, then skip spheres wholly behind it "
-                  "(auto: on from 0.5 particles a pixel)")
+                  "(auto: from 0.5 particles a pixel; on GPUs, keys over 32 MiB too)")
       ->capture_default_str();
   cmd->add_option("--quality", f->quality,
                   "exact: ray cast every sphere; fast: sub-pixel spheres as one-pixel splats")
