@@ -108,10 +108,10 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
-  cpu_device_ = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.renderer == Renderer::Compute && options.occlusion_culling != OcclusionCulling::Off) {
     const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
-                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device_);
+                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), pass1_constants());
@@ -129,8 +129,8 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
 
 // The measured `auto` rules (render/raster_options.hpp, docs/performance.md). Shared tiles run
 // only when asked for, in a binned frame, and occlusion culling never with them. Auto culling
-// needs as many particles as pixels' worth of kAutoOcclusionParticlesPerPixel, and on a GPU also
-// a key image too large for the cache, where the spheres it drops save scattered key traffic
+// needs kAutoOcclusionParticlesPerPixel particles a pixel, and on a GPU also a key image too
+// large for the cache, where the spheres it drops save scattered key traffic
 // (an H100 frame whose keys stay in cache took 1.6x as long culled). Auto bins give a large key
 // image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned).
 ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameRequest& request) const {
@@ -142,12 +142,13 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
   choice.tiles = (options_.screen_bins == ScreenBins::On || auto_bins) && tile_pass_ &&
                  options_.shared_tiles == SharedTiles::On &&
                  shared_tiles_fit(request.width, request.height);
+  const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   // occluded_pass_ exists only for the compute renderer, and not with --occlusion-culling off.
   if (occluded_pass_ && !choice.tiles)
     choice.culled = options_.occlusion_culling == OcclusionCulling::On ||
                     (double(particle_count_) >=
                          kAutoOcclusionParticlesPerPixel * request.width * request.height &&
-                     (cpu_device_ || large_keys));
+                     (cpu_device || large_keys));
   choice.binned =
       choice.tiles || options_.screen_bins == ScreenBins::On || (auto_bins && !choice.culled);
   return choice;

@@ -110,7 +110,6 @@ class ComputeRasterizer {
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
-  bool cpu_device_ = false;                              // lavapipe: `auto` rules of their own
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;    // Renderer::Graphics only
   struct ChunkBuffers {                                  // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
