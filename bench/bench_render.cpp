@@ -4,7 +4,8 @@
 //                [--renderer compute|graphics] [--order input|morton] [--quality exact|fast]
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
-//                [--occlusion-culling auto|on|off] [--occlusion-survivors auto|workgroup|list]
+//                [--occlusion-culling auto|on|off] [--occlusion-survivors
+//                auto|workgroup|list|binned]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -72,9 +73,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--occlusion-survivors", survivors,
-                 "auto | workgroup | list (how occlusion culling draws the spheres it keeps; "
-                 "auto: workgroup on a CPU device, list on GPUs)")
-      ->check(CLI::IsMember({"auto", "workgroup", "list"}))
+                 "auto | workgroup | list | binned (how occlusion culling draws the spheres it "
+                 "keeps; auto: workgroup on a CPU device; on GPUs list, binned for keys over "
+                 "32 MiB)")
+      ->check(CLI::IsMember({"auto", "workgroup", "list", "binned"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
@@ -112,9 +114,10 @@ int main(int argc, char** argv) {
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
-    std::vector<double> occlusion_sample, occlusion_rest, occlusion_survivors;
+    std::vector<double> occlusion_sample, occlusion_rest, occlusion_survivors, survivor_binning;
     vki::FrameCounts counts;
-    bool binned = false, tiles = false, deferred = false, occluding = false;
+    bool binned = false, tiles = false, deferred = false, occluding = false,
+         survivors_binned = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
@@ -124,6 +127,7 @@ int main(int argc, char** argv) {
       occlusion_sample.push_back(f.timings.occlusion_sample_ms.value_or(0));
       occlusion_rest.push_back(f.timings.occlusion_rest_ms.value_or(0));
       occlusion_survivors.push_back(f.timings.occlusion_survivors_ms.value_or(0));
+      survivor_binning.push_back(f.timings.survivor_binning_ms.value_or(0));
       resolve.push_back(f.timings.resolve_ms.value_or(0));
       readback.push_back(f.timings.readback_ms);
       total.push_back(f.timings.total_ms);
@@ -132,6 +136,7 @@ int main(int argc, char** argv) {
       tiles = f.shared_tiles;
       deferred = f.deferred_shading;
       occluding = f.occlusion_culled;
+      survivors_binned = f.survivors_binned;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -151,6 +156,7 @@ int main(int argc, char** argv) {
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},
+        {"survivors_binned", survivors_binned},
         {"in_view", counts.in_view()},
         {"occluded", counts.occluded},
         {"large_footprint", counts.large},
@@ -163,6 +169,7 @@ int main(int argc, char** argv) {
           {"occlusion_sample", median(occlusion_sample)},
           {"occlusion_rest", median(occlusion_rest)},
           {"occlusion_survivors", median(occlusion_survivors)},
+          {"survivor_binning", median(survivor_binning)},
           {"resolve", median(resolve)},
           {"readback", median(readback)},
           {"total", median(total)}}},

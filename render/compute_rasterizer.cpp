@@ -40,8 +40,11 @@ uint64_t hiz_bytes(const FrameRequest& request) {
   return uint64_t{across} * down * sizeof(uint32_t);
 }
 
-// The survivor list (draw_particle.glsl): a 16-byte header, then 32 bytes a footprint.
-uint64_t survivor_list_bytes(uint32_t capacity) { return 16 + uint64_t{capacity} * 32; }
+// The survivor list (survivor_list.glsl): a 16-byte header, then 32 bytes a footprint.
+uint64_t survivor_list_bytes(uint64_t capacity) { return 16 + capacity * 32; }
+
+// The bins' tallies and cursors of a screen-bin sort (ScreenBins, raster.glsl).
+constexpr uint64_t kScreenBinsBytes = 2 * glsl::kScreenBins * sizeof(uint32_t);
 
 // The key image written by shaders of `stages`, made visible to what reads it next: the shade and
 // decode passes, copies, or the host.
@@ -59,6 +62,13 @@ uint64_t segment_capacity(uint64_t particles) {
   return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
 }
 
+// Screen bins of `across` x `across` over the image.
+void set_screen_bins(glsl::RasterParams& p, const FrameRequest& request, uint32_t across) {
+  p.bins_x = p.bins_y = across;
+  p.bin_width = (request.width + across - 1) / across;
+  p.bin_height = (request.height + across - 1) / across;
+}
+
 bool use_deferred_shading(DeferredShading choice) { return choice != DeferredShading::Off; }
 
 // The timestamps of chunk c: kChunkStamps slots from 1 + kChunkStamps * c (slot 0 starts the
@@ -68,7 +78,8 @@ enum ChunkStamp : uint32_t {
   kBinsEnd,
   kSampleStart,  // occlusion culling: the sample pass and the hiz tiles
   kSampleEnd,    // then the rest of pass 1, culled behind them
-  kRestEnd,      // then on GPUs the survivor list's pass
+  kRestEnd,      // then on GPUs the survivor list's pass: its binning, if binned, then drawing
+  kSurvivorBinsEnd,
   kSurvivorsEnd,
   kChunkStamps
 };
@@ -110,14 +121,23 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
   const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.renderer == Renderer::Compute && options.occlusion_culling != OcclusionCulling::Off) {
-    const bool list = options.occlusion_survivors == OcclusionSurvivors::List ||
-                      (options.occlusion_survivors == OcclusionSurvivors::Auto && !cpu_device);
+    const OcclusionSurvivors survivors = options.occlusion_survivors;
+    const bool list = survivors == OcclusionSurvivors::List ||
+                      survivors == OcclusionSurvivors::Binned ||
+                      (survivors == OcclusionSurvivors::Auto && !cpu_device);
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), pass1_constants());
     if (list)
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
+    if (list && survivors != OcclusionSurvivors::List) {
+      const std::vector<uint32_t> survivors{0, 0, 1};  // kBinSurvivors (screen_bins.glsl)
+      survivor_count_pass_ =
+          &context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t), survivors);
+      survivor_scatter_pass_ =
+          &context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t), survivors);
+    }
   }
 }
 
@@ -132,7 +152,8 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
 // needs kAutoOcclusionParticlesPerPixel particles a pixel, and on a GPU also a key image too
 // large for the cache, where the spheres it drops save scattered key traffic
 // (an H100 frame whose keys stay in cache took 1.6x as long culled). Auto bins give a large key
-// image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned).
+// image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned):
+// its survivor list is binned instead, where it is listed and the keys are as large.
 ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameRequest& request) const {
   PassChoice choice;
   if (graphics_pass_ || particle_count_ == 0) return choice;
@@ -151,6 +172,10 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
                      (cpu_device || large_keys));
   choice.binned =
       choice.tiles || options_.screen_bins == ScreenBins::On || (auto_bins && !choice.culled);
+  // survivor_count_pass_ exists only where the list may be binned.
+  choice.survivors_binned =
+      choice.culled && survivor_count_pass_ &&
+      (options_.occlusion_survivors == OcclusionSurvivors::Binned || large_keys);
   return choice;
 }
 
@@ -166,7 +191,11 @@ uint32_t ComputeRasterizer::survivor_capacity(uint64_t chunk) const {
 // memory check of an upload of chunks of `chunk` particles.
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
-  return hiz_bytes(request) + (survivors_pass_ ? survivor_list_bytes(survivor_capacity(chunk)) : 0);
+  const uint64_t capacity = survivor_capacity(chunk);
+  const uint64_t list = survivors_pass_ ? survivor_list_bytes(capacity) : 0;
+  const uint64_t order =
+      survivor_count_pass_ ? kScreenBinsBytes + 2 * capacity * sizeof(uint32_t) : 0;
+  return hiz_bytes(request) + list + order;
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -187,23 +216,27 @@ uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) con
   return static_cast<uint32_t>(std::max<uint64_t>(16384, pixels / 256));
 }
 
-// The counting sort of shaders/common/screen_bins.glsl: tally, scan, scatter.
-void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count) {
-  const uint64_t per_group = bin_group_particles(count);
-  const vk::Grid grid = vk::grid_for((count + per_group - 1) / per_group,
+// The counting sort of shaders/common/screen_bins.glsl (tally, scan, scatter) of up to `items`
+// particles or survivors, as many per workgroup as bin_group_particles(items) gave `params`.
+void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
+                                           const vk::ComputePipeline& count,
+                                           const vk::ComputePipeline& scatter) {
+  const uint64_t per_group = bin_group_particles(items);
+  const vk::Grid grid = vk::grid_for((items + per_group - 1) / per_group,
                                      context_.info().max_compute_work_group_count[0]);
-  bin_count_pass_.dispatch(cb, &params, grid.x, grid.y);
+  count.dispatch(cb, &params, grid.x, grid.y);
   vk::compute_to_compute_barrier(cb);
   bin_scan_pass_.dispatch(cb, &params, 1);
   vk::compute_to_compute_barrier(cb);
-  bin_scatter_pass_.dispatch(cb, &params, grid.x, grid.y);
+  scatter.dispatch(cb, &params, grid.x, grid.y);
   vk::compute_to_compute_barrier(cb);
 }
 
 // One command buffer for all chunks: each reads its own RasterParams slot and starts with
 // empty large-pass lists and bins; the keys and counters accumulate over the chunks.
-void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned,
-                                      bool tiles, bool occlusion, vk::Timestamps& timestamps) {
+void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request,
+                                      const PassChoice& passes, vk::Timestamps& timestamps) {
+  const auto [binned, tiles, occlusion, survivors_binned] = passes;
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   // Only this image's keys: the buffer keeps the size of the largest image rendered so far.
@@ -218,6 +251,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
     if (binned) vkCmdFillBuffer(cb, bins_.handle(), 0, VK_WHOLE_SIZE, 0);
     if (occlusion && survivors_pass_) vkCmdFillBuffer(cb, survivors_.handle(), 0, 4, 0);
+    if (survivors_binned) vkCmdFillBuffer(cb, survivor_bins_.handle(), 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     const uint64_t count = chunks_[c].count;
@@ -228,7 +262,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     }
     if (binned) {
       timestamps.write(cb, chunk_stamp(c, kBinsStart));
-      record_screen_bins(cb, params, count);
+      record_screen_bins(cb, params, count, bin_count_pass_, bin_scatter_pass_);
       timestamps.write(cb, chunk_stamp(c, kBinsEnd));
     }
     if (tiles) {
@@ -236,7 +270,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       tile_pass_->dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, request, params, c, occlusion, timestamps);
+      record_small_pass(cb, request, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -246,12 +280,14 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 
 // Pass 1 one thread per particle; with occlusion culling, first the sample of the particles
 // (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest
-// (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then its survivors).
+// (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then its survivors, binned or
+// not, from a third slot).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
-                                          uint64_t params, size_t chunk, bool occlusion,
+                                          uint64_t params, size_t chunk, const PassChoice& passes,
                                           vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
+  const bool occlusion = passes.culled;
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kSampleStart));
     const uint64_t sample_params = params + chunks_.size() * sizeof(glsl::RasterParams);
@@ -272,10 +308,16 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kRestEnd));
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
-    const uint64_t groups =
-        (uint64_t{survivor_capacity(largest_chunk_)} + kSmallGroup - 1) / kSmallGroup;
+    const uint64_t survivor_params = params + 2 * chunks_.size() * sizeof(glsl::RasterParams);
+    const uint64_t capacity = survivor_capacity(largest_chunk_);
+    if (passes.survivors_binned) {
+      record_screen_bins(cb, survivor_params, capacity, *survivor_count_pass_,
+                         *survivor_scatter_pass_);
+      timestamps.write(cb, chunk_stamp(chunk, kSurvivorBinsEnd));
+    }
+    const uint64_t groups = (capacity + kSmallGroup - 1) / kSmallGroup;
     survivors_pass_->dispatch(
-        cb, &params,
+        cb, &survivor_params,
         static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
     timestamps.write(cb, chunk_stamp(chunk, kSurvivorsEnd));
   }
@@ -311,13 +353,13 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   p.splat_below =
       request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
-  const auto [binned, tiles, occlusion] = choose_passes(request);
+  const PassChoice passes = choose_passes(request);
+  const auto [binned, tiles, occlusion, survivors_binned] = passes;
   if (binned) {
     vk::reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     vk::reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t),
                 vk::MemoryIntent::DeviceLocal);
-    vk::reserve(context_, bins_, 2 * glsl::kScreenBins * sizeof(uint32_t),
-                vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, bins_, kScreenBinsBytes, vk::MemoryIntent::DeviceLocal);
     p.order = order_.address();
     p.bin_of = bin_of_.address();
     p.bins = bins_.address();
@@ -329,9 +371,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       p.bins_x = (request.width + p.bin_width - 1) / p.bin_width;
       p.bins_y = (request.height + p.bin_height - 1) / p.bin_height;
     } else {
-      p.bins_x = p.bins_y = options_.screen_bins_x;
-      p.bin_width = (request.width + p.bins_x - 1) / p.bins_x;
-      p.bin_height = (request.height + p.bins_x - 1) / p.bins_x;
+      set_screen_bins(p, request, options_.screen_bins_x);
     }
   }
   if (occlusion) {
@@ -344,15 +384,27 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
                   vk::MemoryIntent::DeviceLocal);
       p.survivors = survivors_.address();
     }
+    if (survivors_binned) {
+      const uint64_t slots_bytes = uint64_t{p.survivor_capacity} * sizeof(uint32_t);
+      vk::reserve(context_, survivor_bin_of_, slots_bytes, vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, survivor_bins_, kScreenBinsBytes, vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, survivor_order_, slots_bytes, vk::MemoryIntent::DeviceLocal);
+      // The rest of pass 1 stores each footprint's bin as it lists it (the same bins as the
+      // particles' where those are binned too).
+      p.survivor_bins = survivor_bin_of_.address();
+      set_screen_bins(p, request, options_.screen_bins_x);
+    }
   }
   frame.screen_binned = binned;
   frame.shared_tiles = tiles;
   frame.occlusion_culled = occlusion;
+  frame.survivors_binned = survivors_binned;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling
-  // each chunk's sample pass's.
+  // each chunk's sample pass's, then on GPUs its survivor list's.
   const size_t chunks = chunks_.size();
-  vk::reserve(context_, params_, (occlusion ? 2 : 1) * chunks * sizeof p, vk::MemoryIntent::Upload);
+  const size_t slots_per_chunk = occlusion ? (survivors_pass_ ? 3 : 2) : 1;
+  vk::reserve(context_, params_, slots_per_chunk * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
     p.spheres = chunk.spheres;
@@ -368,6 +420,18 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       p.occlusion_pass = glsl::kOcclusionSample;
       std::memcpy(slots + (chunks + c) * sizeof p, &p, sizeof p);
     }
+    if (occlusion && survivors_pass_) {
+      // The survivor list's passes: its sort into screen bins, and its drawing, in the binned
+      // order or in the list's own.
+      glsl::RasterParams q = p;
+      q.occlusion_pass = glsl::kOcclusionRest;
+      q.order = survivors_binned ? survivor_order_.address() : 0;
+      q.bins = survivors_binned ? survivor_bins_.address() : 0;
+      q.bin_of = p.survivor_bins;
+      q.segments = 0;
+      q.bin_group_particles = bin_group_particles(q.survivor_capacity);
+      std::memcpy(slots + (2 * chunks + c) * sizeof q, &q, sizeof q);
+    }
   }
 
   // Timestamps: 0 and `rastered` bracket the raster passes (record_raster, the chunks' own
@@ -377,7 +441,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
-    record_raster(cb, request, binned, tiles, occlusion, timestamps);
+    record_raster(cb, request, passes, timestamps);
     timestamps.write(cb, rastered);
     if (deferred) {
       const uint64_t params = params_.address();
@@ -406,6 +470,8 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     }
     if (occlusion && survivors_pass_)
       frame.timings.occlusion_survivors_ms = over_chunks(kRestEnd, kSurvivorsEnd);
+    if (survivors_binned)
+      frame.timings.survivor_binning_ms = over_chunks(kRestEnd, kSurvivorBinsEnd);
   }
   glsl::RasterCounters slots[glsl::kCounterSlots], counters{};
   std::memcpy(slots, counters_.mapped(), sizeof slots);

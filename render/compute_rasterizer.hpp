@@ -88,14 +88,15 @@ class ComputeRasterizer {
                Frame& frame);
   // Which of pass 1's variants a frame runs (choose_passes).
   struct PassChoice {
-    bool binned = false, tiles = false, culled = false;
+    bool binned = false, tiles = false, culled = false, survivors_binned = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
   void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
-                         size_t chunk, bool occlusion, vk::Timestamps& timestamps);
-  void record_raster(VkCommandBuffer cb, const FrameRequest& request, bool binned, bool tiles,
-                     bool occlusion, vk::Timestamps& timestamps);
-  void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t count);
+                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
+                     vk::Timestamps& timestamps);
+  void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
+                          const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint32_t survivor_capacity(uint64_t chunk) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
@@ -110,8 +111,10 @@ class ComputeRasterizer {
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
-  std::unique_ptr<GraphicsSpherePass> graphics_pass_;    // Renderer::Graphics only
-  struct ChunkBuffers {                                  // one upload chunk's particle data
+  // The binning passes over the survivor list, where it may be binned.
+  const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
+  std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
+  struct ChunkBuffers {                                // one upload chunk's particle data
     vk::Buffer spheres, scalars, ids;
   };
   std::vector<ChunkBuffers> uploaded_;
@@ -121,6 +124,8 @@ class ComputeRasterizer {
   vk::Buffer order_, bin_of_, bins_, segments_;
   vk::Buffer hiz_;        // occlusion culling: the farthest depth of each tile of the keys
   vk::Buffer survivors_;  // and the survivor list
+  // Its screen-binned order: each footprint's bin, the bins' tallies, a slot per footprint.
+  vk::Buffer survivor_bin_of_, survivor_bins_, survivor_order_;
   vk::Buffer keys_, rgba_, depth_;
   vk::Buffer staging_;            // reused by uploads on devices whose memory the host cannot map
   vk::Buffer readback_;           // and by readbacks

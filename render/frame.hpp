@@ -41,6 +41,7 @@ struct FrameTimings {
   // With occlusion culling, the parts of render_ms in its sample pass and hiz tiles, in the rest
   // of pass 1 culled behind them, and (GPUs) in drawing the survivor list.
   std::optional<double> occlusion_sample_ms, occlusion_rest_ms, occlusion_survivors_ms;
+  std::optional<double> survivor_binning_ms;  // of occlusion_survivors_ms, sorting the list
   std::optional<double> resolve_ms;
   double readback_ms = 0;
   double total_ms = 0;  // wall clock of the whole render() call
@@ -57,6 +58,7 @@ struct Frame {
   bool shared_tiles = false;      // and drew them into shared key tiles (rasterize_tiles.comp)
   bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
   bool occlusion_culled = false;  // pass 1 drew a sample first, then the rest culled behind it
+  bool survivors_binned = false;  // and drew its survivor list sorted into screen bins
 };
 
 }  // namespace vki

@@ -38,7 +38,9 @@ OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
   if (text == "auto") return OcclusionSurvivors::Auto;
   if (text == "workgroup") return OcclusionSurvivors::Workgroup;
   if (text == "list") return OcclusionSurvivors::List;
-  throw UsageError("--occlusion-survivors: expected auto, workgroup or list, got '" + text + "'");
+  if (text == "binned") return OcclusionSurvivors::Binned;
+  throw UsageError("--occlusion-survivors: expected auto, workgroup, list or binned, got '" + text +
+                   "'");
 }
 
 DeferredShading parse_deferred_shading(const std::string& text) {

@@ -42,9 +42,12 @@ constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
 
 // How occlusion culling draws the spheres it keeps (raster_params.glsl): gathered per workgroup
 // (rasterize_occluded.comp) or listed for a pass of their own (rasterize_occluded_list.comp and
-// rasterize_survivors.comp). Auto: gathered on a CPU device, listed on GPUs.
-enum class OcclusionSurvivors { Auto, Workgroup, List };
-OcclusionSurvivors parse_occlusion_survivors(const std::string& text);  // `auto|workgroup|list`
+// rasterize_survivors.comp), drawn in the order listed or, binned, sorted into screen bins
+// first (common/screen_bins.glsl). Auto: gathered on a CPU device; on GPUs listed, and binned
+// where the key image exceeds kAutoBinnedKeyBytes (docs/performance.md).
+enum class OcclusionSurvivors { Auto, Workgroup, List, Binned };
+// `--occlusion-survivors auto|workgroup|list|binned`
+OcclusionSurvivors parse_occlusion_survivors(const std::string& text);
 
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;

@@ -1,5 +1,5 @@
 #version 460
-// Screen-binned order, step 1: tally the particles of each screen bin (common/screen_bins.glsl).
+// Screen-binned order, step 1: tally the items of each screen bin (common/screen_bins.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/screen_bins.glsl"

@@ -1,6 +1,6 @@
 #version 460
-// Screen-binned order, step 3: each workgroup reserves a range of every bin it holds particles
-// of, then writes their indices there (common/screen_bins.glsl).
+// Screen-binned order, step 3: each workgroup reserves a range of every bin it holds items of,
+// then writes their indices there (common/screen_bins.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/screen_bins.glsl"
@@ -14,8 +14,6 @@ void main() {
     if (local_count[b] != 0u) local_count[b] = atomicAdd(totals.cursor[b], local_count[b]);
   barrier();
   Order order = Order(pc.params.order);
-  for (uint offset = gl_LocalInvocationID.x; offset < count; offset += 256u) {
-    uint bin = BinOf(pc.params.bin_of).v[first + offset];
-    order.v[atomicAdd(local_count[bin], 1u)] = first + offset;
-  }
+  for (uint offset = gl_LocalInvocationID.x; offset < count; offset += 256u)
+    order.v[atomicAdd(local_count[item_bin(first + offset, true)], 1u)] = first + offset;
 }

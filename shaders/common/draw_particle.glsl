@@ -12,16 +12,7 @@
 
 #extension GL_KHR_shader_subgroup_ballot : require
 
-#include "raster.glsl"
-
-// A sphere that passed pass 1's tests, for the thread that draws it.
-struct Footprint {
-  uint index;  // in the chunk
-  float radius;
-  vec3 c;     // centre in camera space
-  ivec4 box;  // pixel box, inclusive
-  bool large;
-};
+#include "survivor_list.glsl"
 
 // Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
 bool classify_particle(uint slot, bool in_range, out Footprint f) {
@@ -94,34 +85,6 @@ void draw_footprint(Footprint f) {
       ++j;
     }
   }
-}
-
-// Occlusion culling's survivor list on GPUs (raster_params.glsl): small footprints left to draw,
-// two uvec4 each, appended by rasterize_occluded_list.comp and drawn by rasterize_survivors.comp.
-layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
-  uint count;  // footprints appended; those from survivor_capacity on were drawn in place
-  uint pad[3];
-  uvec4 item[];
-};
-
-// Whether a footprint fits the list's record: small, with a box of 16-bit extents.
-bool listable(Footprint f) {
-  return !f.large && f.box.z - f.box.x < 65536 && f.box.w - f.box.y < 65536;
-}
-
-void store_survivor(uint slot, Footprint f) {
-  Survivors list = Survivors(pc.params.survivors);
-  list.item[2u * slot] = uvec4(f.index, floatBitsToUint(f.radius), floatBitsToUint(f.c.xy));
-  list.item[2u * slot + 1u] = uvec4(floatBitsToUint(f.c.z), uvec2(f.box.xy),
-                                    uint(f.box.z - f.box.x) | uint(f.box.w - f.box.y) << 16);
-}
-
-Footprint load_survivor(uint slot) {
-  Survivors list = Survivors(pc.params.survivors);
-  uvec4 a = list.item[2u * slot], b = list.item[2u * slot + 1u];
-  ivec2 first = ivec2(b.yz), extent = ivec2(b.w & 0xffffu, b.w >> 16);
-  vec3 c = vec3(uintBitsToFloat(a.zw), uintBitsToFloat(b.x));
-  return Footprint(a.x, uintBitsToFloat(a.y), c, ivec4(first, first + extent), false);
 }
 
 void draw_particle(uint slot, bool in_range) {

@@ -54,9 +54,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its farthest key depth, or 0
   uint hiz_tiles_x;          // hiz tiles across the image
   uint survivor_capacity;    // footprints `survivors` holds
-  uint64_t survivors;        // Survivors (draw_particle.glsl) of occlusion culling on GPUs, or 0
+  uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
+  uint64_t survivor_bins;    // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
 };
-const uint kRasterParamsBytes = 256u;
+const uint kRasterParamsBytes = 264u;
 
 // Occlusion culling (rasterize_small.comp, hiz.comp, rasterize_occluded.comp): pass 1 first draws a
 // sample of the particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest
@@ -69,7 +70,8 @@ const uint kRasterParamsBytes = 256u;
 // 1.5x slower there when each survivor was read and projected twice: docs/performance.md). On a
 // GPU that idles most of each workgroup's subgroups, and too few are left to hide the key reads'
 // latency, so rasterize_occluded_list.comp appends the survivors' footprints to a list that
-// rasterize_survivors.comp then draws with every subgroup full.
+// rasterize_survivors.comp then draws with every subgroup full; where the key image exceeds the
+// cache, after the binning passes sorted the list into screen bins (common/screen_bins.glsl).
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionSample = 1u;  // the sample: thread t draws slot t * kOcclusionSampleStride
 const uint kOcclusionRest = 2u;    // every other slot, dropped where hidden behind hiz

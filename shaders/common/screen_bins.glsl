@@ -9,12 +9,20 @@
 // Each workgroup takes bin_group_particles consecutive particles and tallies them in shared
 // memory first, so global atomics are one per bin per workgroup rather than one per particle:
 // the host gives the workgroups more particles when there are many (and bins to match).
+//
+// The same passes also sort occlusion culling's survivor list (kBinSurvivors): its footprints
+// are binned by their boxes (footprint_bin, stored in BinOf as they were listed) instead of
+// particles by their centres, and the order they write holds list slots, which
+// rasterize_survivors.comp then draws bin by bin.
 #ifndef VKI_SCREEN_BINS_GLSL
 #define VKI_SCREEN_BINS_GLSL
 
-#include "raster.glsl"
+#include "survivor_list.glsl"
 
 layout(local_size_x = 256) in;
+
+// True: the items are the survivor list's footprints (as many as it holds), not the particles.
+layout(constant_id = 2) const bool kBinSurvivors = false;
 
 shared uint local_count[kScreenBins];
 
@@ -36,31 +44,37 @@ uint screen_bin(uint index) {
   return min(uint(bin.y), last.y) * p.bins_x + min(uint(bin.x), last.x);
 }
 
-// Tallies this workgroup's particles, [first, first + count), in local_count. The count pass
-// projects the particles and stores their bins in BinOf; the scatter pass reads them back, so
-// both passes agree on every bin however each pipeline's float maths compiled (and the scatter
-// reads 4 bytes a particle instead of 16).
+// The items to bin: the particles, or the footprints the survivor list holds.
+uint binned_items() {
+  RasterParams p = pc.params;
+  return kBinSurvivors ? min(Survivors(p.survivors).count, p.survivor_capacity) : p.count;
+}
+
+// The bin of item `item`. Particles: the count pass projects them and stores their bins in
+// BinOf, the scatter pass reads them back, so both passes agree on every bin however each
+// pipeline's float maths compiled (and the scatter reads 4 bytes a particle instead of 16).
+// Footprints' bins were stored as they were listed.
+uint item_bin(uint item, bool stored) {
+  if (kBinSurvivors || stored) return BinOf(pc.params.bin_of).v[item];
+  uint bin = screen_bin(item);
+  BinOf(pc.params.bin_of).v[item] = bin;
+  return bin;
+}
+
+// Tallies this workgroup's items, [first, first + count), in local_count.
 void tally_bins(bool stored, out uint first, out uint count) {
   uint lane = gl_LocalInvocationID.x;
   for (uint b = lane; b < bin_count(); b += 256u) local_count[b] = 0u;
   barrier();
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  uint total = pc.params.count, per_group = pc.params.bin_group_particles;
-  // The grid may round up to groups past the particles, which take none (and whose first
-  // particle would overflow 32 bits near 2^32 particles).
+  uint total = binned_items(), per_group = pc.params.bin_group_particles;
+  // The grid may round up to groups past the items, which take none (and whose first item
+  // would overflow 32 bits near 2^32 particles).
   uint groups = total / per_group + (total % per_group != 0u ? 1u : 0u);
   first = group < groups ? group * per_group : 0u;
   count = group < groups ? min(per_group, total - first) : 0u;
-  for (uint offset = lane; offset < count; offset += 256u) {
-    uint bin;
-    if (stored) {
-      bin = BinOf(pc.params.bin_of).v[first + offset];
-    } else {
-      bin = screen_bin(first + offset);
-      BinOf(pc.params.bin_of).v[first + offset] = bin;
-    }
-    atomicAdd(local_count[bin], 1u);
-  }
+  for (uint offset = lane; offset < count; offset += 256u)
+    atomicAdd(local_count[item_bin(first + offset, stored)], 1u);
   barrier();
 }
 

@@ -165,6 +165,15 @@ TEST_F(ComputeRasterizerTest, ScreenBinnedOrderGivesTheSameImage) {
   const Frame culled =
       ComputeRasterizer(context(), {.occlusion_culling = OcclusionCulling::On}).render(few, big);
   EXPECT_TRUE(culled.occlusion_culled && !culled.screen_binned);
+  // Its survivor list is binned instead, where it is a list (auto: on GPUs).
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(culled.survivors_binned, !cpu_device);
+  const Frame listed =
+      ComputeRasterizer(context(), {.occlusion_culling = OcclusionCulling::On,
+                                    .occlusion_survivors = OcclusionSurvivors::List})
+          .render(few, big);
+  EXPECT_TRUE(listed.occlusion_culled && !listed.survivors_binned);
+  expect_same_frame(culled, listed);
   const Frame both = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                    .occlusion_culling = OcclusionCulling::On})
                          .render(few, big);
@@ -379,6 +388,16 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::List,
        .survivor_capacity = 100},
+      // The list sorted into screen bins: alone, beside the particles' own binned order in
+      // chunks, in bins that do not divide the image, and too small.
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::Binned,
+       .screen_bins_x = 7,
+       .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::Binned,
+       .survivor_capacity = 100},
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Workgroup}};
   for (Quality quality : {Quality::Exact, Quality::Fast}) {
     r.quality = quality;
@@ -391,6 +410,8 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       const Frame all = ComputeRasterizer(context(), off).render(p, r);
       EXPECT_TRUE(culled.occlusion_culled);
       EXPECT_FALSE(all.occlusion_culled);
+      EXPECT_EQ(culled.survivors_binned, on.occlusion_survivors == OcclusionSurvivors::Binned);
+      EXPECT_FALSE(all.survivors_binned);
       expect_same_frame(culled, all);
       EXPECT_EQ(culled.counts.splats, all.counts.splats);
       EXPECT_EQ(all.counts.occluded, 0u);
@@ -401,15 +422,16 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
     }
   }
   // Chunks colored by ID and shaded in pass 1, with a list larger than any chunk's survivors:
-  // a chunk drawing another's survivors (a list not emptied between chunks) changes colours.
-  {
+  // a chunk drawing another's survivors (a list or bins not emptied between chunks) changes
+  // colours.
+  for (OcclusionSurvivors survivors : {OcclusionSurvivors::List, OcclusionSurvivors::Binned}) {
     FrameRequest by_id = r;
     by_id.quality = Quality::Exact;
     by_id.style.color_by = ColorBy::Id;
     RasterOptions on = {.screen_bins = ScreenBins::Off,
                         .deferred_shading = DeferredShading::Off,
                         .occlusion_culling = OcclusionCulling::On,
-                        .occlusion_survivors = OcclusionSurvivors::List,
+                        .occlusion_survivors = survivors,
                         .chunk_particles = 3000,
                         .survivor_capacity = 3000};
     RasterOptions off = on;
@@ -435,6 +457,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
   EXPECT_THROW(parse_occlusion_survivors("global"), UsageError);
   EXPECT_EQ(parse_occlusion_survivors("list"), OcclusionSurvivors::List);
+  EXPECT_EQ(parse_occlusion_survivors("binned"), OcclusionSurvivors::Binned);
 }
 
 // Exact depth ties between two particles: deferred shading keeps the smaller index (the

@@ -29,15 +29,17 @@ TEST_F(FrameTimingsTest, EachPassThatRanIsTimed) {
   const FrameRequest r = full_request(p, 173, 131, View::Iso);
   struct Variant {
     RasterOptions options;
-    bool binned, culled, listed;
+    bool binned, culled, listed, survivors_binned;
   };
   const Variant variants[] = {
       {{.screen_bins = ScreenBins::Off, .occlusion_culling = OcclusionCulling::Off},
        false,
        false,
+       false,
        false},
       {{.screen_bins = ScreenBins::On, .occlusion_culling = OcclusionCulling::Off},
        true,
+       false,
        false,
        false},
       {{.screen_bins = ScreenBins::Off,
@@ -45,6 +47,7 @@ TEST_F(FrameTimingsTest, EachPassThatRanIsTimed) {
         .occlusion_survivors = OcclusionSurvivors::Workgroup},
        false,
        true,
+       false,
        false},
       // Three chunks: the parts are sums over them.
       {{.screen_bins = ScreenBins::On,
@@ -53,12 +56,22 @@ TEST_F(FrameTimingsTest, EachPassThatRanIsTimed) {
         .chunk_particles = 7000},
        true,
        true,
+       true,
+       false},
+      {{.screen_bins = ScreenBins::Off,
+        .occlusion_culling = OcclusionCulling::On,
+        .occlusion_survivors = OcclusionSurvivors::Binned,
+        .chunk_particles = 7000},
+       false,
+       true,
+       true,
        true}};
   for (const Variant& v : variants) {
     SCOPED_TRACE(testing::Message()
                  << "binned " << v.binned << " culled " << v.culled << " listed " << v.listed);
     const Frame f = ComputeRasterizer(context(), v.options).render(p, r);
     ASSERT_EQ(f.occlusion_culled, v.culled);
+    ASSERT_EQ(f.survivors_binned, v.survivors_binned);
     const FrameTimings& t = f.timings;
     ASSERT_TRUE(t.render_ms.has_value());
     expect_part("binning", t.binning_ms, v.binned, t);
@@ -66,6 +79,11 @@ TEST_F(FrameTimingsTest, EachPassThatRanIsTimed) {
     expect_part("occlusion sample", t.occlusion_sample_ms, v.culled, t);
     expect_part("occlusion rest", t.occlusion_rest_ms, v.culled, t);
     expect_part("occlusion survivors", t.occlusion_survivors_ms, v.listed, t);
+    // The survivor list's sort is a part of the survivors' time.
+    expect_part("survivor binning", t.survivor_binning_ms, v.survivors_binned, t);
+    if (v.survivors_binned) {
+      EXPECT_LE(*t.survivor_binning_ms, *t.occlusion_survivors_ms);
+    }
     const double parts = t.binning_ms.value_or(0) + *t.shading_ms +
                          t.occlusion_sample_ms.value_or(0) + t.occlusion_rest_ms.value_or(0) +
                          t.occlusion_survivors_ms.value_or(0);
