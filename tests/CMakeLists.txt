@@ -37,6 +37,22 @@ vkinsitu_vulkan_test(test_quality render/test_quality.cpp)
 vkinsitu_vulkan_test(test_binned_reference render/test_binned_reference.cpp)
 vkinsitu_vulkan_test(test_frame_timings render/test_frame_timings.cpp)
 
+# OpenMPI 4 jobs that CTest starts side by side share one session directory in /tmp, and one
+# job's cleanup can remove it while another creates its own below it ("orte_session_dir failed",
+# open-mpi/ompi#8510; seen once here, mpi_render beside mpi_faults). Called at the end of each
+# folder that adds mpirun tests: its tests labelled mpi get session directories of their own
+# (in /tmp, whose short path leaves room for the sockets OpenMPI puts there).
+function(vkinsitu_own_mpi_session_dirs)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(test IN LISTS tests)
+    get_test_property(${test} LABELS labels)
+    if(labels AND "mpi" IN_LIST labels)
+      set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT
+                   "OMPI_MCA_orte_tmpdir_base=/tmp/vkinsitu-mpi-${test}")
+    endif()
+  endforeach()
+endfunction()
+
 add_subdirectory(bench)
 add_subdirectory(io)
 add_subdirectory(composite)

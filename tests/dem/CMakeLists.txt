@@ -48,3 +48,5 @@ if(VKINSITU_CUDA)
   gtest_discover_tests(test_dem_cuda PROPERTIES LABELS gpu TIMEOUT 300
                                                 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
+
+vkinsitu_own_mpi_session_dirs()

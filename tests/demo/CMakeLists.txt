@@ -24,3 +24,5 @@ target_link_libraries(test_demo_report PRIVATE vkinsitu_dem vkinsitu_io vkinsitu
                                                nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(test_demo_report PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_demo_report)
+
+vkinsitu_own_mpi_session_dirs()

@@ -66,3 +66,5 @@ if(VKINSITU_CUDA)
   target_link_libraries(bench_zero_copy PRIVATE vkinsitu_insitu vkinsitu_cuda vkinsitu_io)
   target_include_directories(bench_zero_copy PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
+
+vkinsitu_own_mpi_session_dirs()

@@ -48,3 +48,5 @@ add_test(NAME insitu_install_out_of_tree
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/install_out_of_tree.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/out_of_tree)
 set_tests_properties(insitu_install_out_of_tree PROPERTIES LABELS vulkan TIMEOUT 600)
+
+vkinsitu_own_mpi_session_dirs()

@@ -13,3 +13,5 @@ if(MPIEXEC_EXECUTABLE)
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
 endif()
+
+vkinsitu_own_mpi_session_dirs()
