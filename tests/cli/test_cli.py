@@ -107,7 +107,8 @@ class GoodRunTest(CliTestCase):
         self.assertEqual(out["image"]["height"], 48)
         for key in ["large_footprint", "splats", "occluded"]:
             self.assertIsInstance(out["particles"][key], int, key)
-        for key in ["screen_binned", "occlusion_culled", "shared_tiles", "deferred_shading"]:
+        for key in ["screen_binned", "occlusion_culled", "survivors_binned", "shared_tiles",
+                    "deferred_shading"]:
             self.assertIsInstance(out[key], bool, key)
         self.assertIsNone(out["float32_input"])  # generated particles are float64
 
