@@ -3,16 +3,20 @@
 // per particle of the rest, in input or screen-binned order. The small footprints left to draw
 // are appended to the survivor list (one atomic a subgroup), which rasterize_survivors.comp draws
 // next with every lane busy; large ones go to pass 2 from here, as do footprints past the
-// list's capacity to drawing in place.
+// list's capacity to drawing in place. Its counts reach the counters once a workgroup
+// (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
 
+#define VKI_GROUP_COUNTERS
 #include "common/draw_particle.glsl"
 
 void main() {
   uint thread =
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
+  if (gl_LocalInvocationID.x < 5u) group_counts[gl_LocalInvocationID.x] = 0u;
+  barrier();
   Footprint f;
   bool sampled = thread % kOcclusionSampleStride == 0u;
   bool draw = classify_particle(thread, thread < pc.params.count && !sampled, f);
@@ -26,5 +30,10 @@ void main() {
     store_survivor(slot, f);
   } else if (draw) {
     draw_footprint(f);
+  }
+  barrier();
+  if (gl_LocalInvocationID.x == 0u) {
+    add_counts(counter_slot(gl_WorkGroupID.x), group_counts[0], group_counts[1], group_counts[2],
+               group_counts[3], group_counts[4]);
   }
 }

@@ -14,6 +14,24 @@
 
 #include "survivor_list.glsl"
 
+#ifdef VKI_GROUP_COUNTERS
+// A shader defining VKI_GROUP_COUNTERS sums its workgroup's counts here (skipped, culled, large,
+// splats, occluded), zeroes them first and adds them to the counters once at its end: where
+// nearly every subgroup has something to count (the occluded of the rest pass), a global atomic
+// per subgroup measured 0.7 ms of the rest pass's 3.9 at 100M (docs/performance.md).
+shared uint group_counts[5];
+#endif
+
+// Adds the counts that are not zero to `counters`.
+void add_counts(RasterCounters counters, uint skipped, uint culled, uint larges, uint splats,
+                uint hiddens) {
+  if (skipped > 0u) atomicAdd(counters.skipped, skipped);
+  if (culled > 0u) atomicAdd(counters.culled, culled);
+  if (larges > 0u) atomicAdd(counters.large, larges);
+  if (splats > 0u) atomicAdd(counters.splats, splats);
+  if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
+}
+
 // Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
 bool classify_particle(uint slot, bool in_range, out Footprint f) {
   RasterParams p = pc.params;
@@ -37,20 +55,27 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   bool hidden = p.occlusion_pass == kOcclusionRest && drawn && !splat_done && !large &&
                 occluded(c, sphere.w, box);
 
-  // Count per subgroup, one atomic each, while control flow is still uniform.
+  // Count per subgroup, one atomic each (global, or in group_counts), while control flow is
+  // still uniform.
   uint skipped = subgroupBallotBitCount(subgroupBallot(in_range && !valid));
   uint culled = subgroupBallotBitCount(subgroupBallot(valid && !drawn));
   uint larges = subgroupBallotBitCount(subgroupBallot(large));
   uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
   uint hiddens = subgroupBallotBitCount(subgroupBallot(hidden));
+#ifdef VKI_GROUP_COUNTERS
   if (subgroupElect()) {
-    RasterCounters counters = counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID);
-    if (skipped > 0u) atomicAdd(counters.skipped, skipped);
-    if (culled > 0u) atomicAdd(counters.culled, culled);
-    if (larges > 0u) atomicAdd(counters.large, larges);
-    if (splats > 0u) atomicAdd(counters.splats, splats);
-    if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
+    if (skipped > 0u) atomicAdd(group_counts[0], skipped);
+    if (culled > 0u) atomicAdd(group_counts[1], culled);
+    if (larges > 0u) atomicAdd(group_counts[2], larges);
+    if (splats > 0u) atomicAdd(group_counts[3], splats);
+    if (hiddens > 0u) atomicAdd(group_counts[4], hiddens);
   }
+#else
+  if (subgroupElect()) {
+    add_counts(counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID), skipped, culled,
+               larges, splats, hiddens);
+  }
+#endif
   f = Footprint(index, sphere.w, c, box, large);
   return drawn && !splat_done && !hidden;
 }

@@ -401,6 +401,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Workgroup}};
   for (Quality quality : {Quality::Exact, Quality::Fast}) {
     r.quality = quality;
+    std::optional<uint64_t> unbinned_occluded;
     for (size_t v = 0; v < variants.size(); ++v) {
       RasterOptions on = variants[v], off = variants[v];
       on.occlusion_culling = OcclusionCulling::On;
@@ -419,6 +420,13 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
         EXPECT_GT(culled.counts.occluded, p.size() / 4);
       }
       EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
+      // In input order and one chunk the sample, and so what is culled behind it, is the same
+      // however the survivors are drawn and counted (per subgroup, or per workgroup for the
+      // list).
+      if (on.screen_bins == ScreenBins::Off && on.chunk_particles == 0) {
+        if (!unbinned_occluded) unbinned_occluded = culled.counts.occluded;
+        EXPECT_EQ(culled.counts.occluded, *unbinned_occluded);
+      }
     }
   }
   // Chunks colored by ID and shaded in pass 1, with a list larger than any chunk's survivors:
