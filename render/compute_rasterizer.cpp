@@ -391,7 +391,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       vk::reserve(context_, survivor_order_, slots_bytes, vk::MemoryIntent::DeviceLocal);
       // The rest of pass 1 stores each footprint's bin as it lists it (the same bins as the
       // particles' where those are binned too).
-      p.survivor_bins = survivor_bin_of_.address();
+      p.survivor_bin_of = survivor_bin_of_.address();
       set_screen_bins(p, request, options_.screen_bins_x);
     }
   }
@@ -427,7 +427,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       q.occlusion_pass = glsl::kOcclusionRest;
       q.order = survivors_binned ? survivor_order_.address() : 0;
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
-      q.bin_of = p.survivor_bins;
+      q.bin_of = p.survivor_bin_of;
       q.segments = 0;
       q.bin_group_particles = bin_group_particles(q.survivor_capacity);
       std::memcpy(slots + (2 * chunks + c) * sizeof q, &q, sizeof q);

@@ -15,8 +15,7 @@ layout(local_size_x = 128) in;
 void main() {
   uint thread =
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
-  if (gl_LocalInvocationID.x < 5u) group_counts[gl_LocalInvocationID.x] = 0u;
-  barrier();
+  begin_group_counts();
   Footprint f;
   bool sampled = thread % kOcclusionSampleStride == 0u;
   bool draw = classify_particle(thread, thread < pc.params.count && !sampled, f);
@@ -31,9 +30,5 @@ void main() {
   } else if (draw) {
     draw_footprint(f);
   }
-  barrier();
-  if (gl_LocalInvocationID.x == 0u) {
-    add_counts(counter_slot(gl_WorkGroupID.x), group_counts[0], group_counts[1], group_counts[2],
-               group_counts[3], group_counts[4]);
-  }
+  flush_group_counts();
 }

@@ -16,9 +16,10 @@
 
 #ifdef VKI_GROUP_COUNTERS
 // A shader defining VKI_GROUP_COUNTERS sums its workgroup's counts here (skipped, culled, large,
-// splats, occluded), zeroes them first and adds them to the counters once at its end: where
-// nearly every subgroup has something to count (the occluded of the rest pass), a global atomic
-// per subgroup measured 0.7 ms of the rest pass's 3.9 at 100M (docs/performance.md).
+// splats, occluded), between begin_group_counts() and flush_group_counts(), which adds them to
+// the counters once: where nearly every subgroup has something to count (the occluded of the
+// rest pass), a global atomic per subgroup measured 0.7 ms of the rest pass's 3.9 at 100M
+// (docs/performance.md).
 shared uint group_counts[5];
 #endif
 
@@ -31,6 +32,22 @@ void add_counts(RasterCounters counters, uint skipped, uint culled, uint larges,
   if (splats > 0u) atomicAdd(counters.splats, splats);
   if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
 }
+
+#ifdef VKI_GROUP_COUNTERS
+// Both in uniform control flow: the first and the last thing the workgroup does.
+void begin_group_counts() {
+  if (gl_LocalInvocationID.x < 5u) group_counts[gl_LocalInvocationID.x] = 0u;
+  barrier();
+}
+
+void flush_group_counts() {
+  barrier();
+  if (gl_LocalInvocationID.x == 0u) {
+    add_counts(counter_slot(gl_WorkGroupID.x), group_counts[0], group_counts[1], group_counts[2],
+               group_counts[3], group_counts[4]);
+  }
+}
+#endif
 
 // Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
 bool classify_particle(uint slot, bool in_range, out Footprint f) {

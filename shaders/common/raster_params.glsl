@@ -55,7 +55,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint hiz_tiles_x;          // hiz tiles across the image
   uint survivor_capacity;    // footprints `survivors` holds
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
-  uint64_t survivor_bins;    // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
+  uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
 };
 const uint kRasterParamsBytes = 264u;
 

@@ -41,7 +41,7 @@ uint footprint_bin(ivec4 box) {
 // passes then read 4 bytes a footprint instead of its 32.
 void store_survivor(uint slot, Footprint f) {
   RasterParams p = pc.params;
-  if (p.survivor_bins != 0ul) BinOf(p.survivor_bins).v[slot] = footprint_bin(f.box);
+  if (p.survivor_bin_of != 0ul) BinOf(p.survivor_bin_of).v[slot] = footprint_bin(f.box);
   Survivors list = Survivors(p.survivors);
   list.item[2u * slot] = uvec4(f.index, floatBitsToUint(f.radius), floatBitsToUint(f.c.xy));
   list.item[2u * slot + 1u] = uvec4(floatBitsToUint(f.c.z), uvec2(f.box.xy),
