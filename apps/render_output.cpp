@@ -135,6 +135,7 @@ nlohmann::json frame_json(const std::string& out, const Frame& frame, const vk::
       {"screen_binned", frame.screen_binned},
       {"occlusion_culled", frame.occlusion_culled},
       {"survivors_binned", frame.survivors_binned},
+      {"pixels_batched", frame.pixels_batched},
       {"shared_tiles", frame.shared_tiles},
       {"deferred_shading", frame.deferred_shading},
       {"timings_ms",

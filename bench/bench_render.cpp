@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
-  std::string survivors = "auto";
+  std::string survivors = "auto", pixel_batch = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
@@ -78,6 +78,11 @@ int main(int argc, char** argv) {
                  "32 MiB)")
       ->check(CLI::IsMember({"auto", "workgroup", "list", "binned"}))
       ->capture_default_str();
+  app.add_option("--pixel-batch", pixel_batch,
+                 "auto | on | off (read 4 pixels' keys ahead of their updates; auto: on GPUs for "
+                 "keys over 32 MiB)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -111,13 +116,14 @@ int main(int argc, char** argv) {
     options.early_depth_test = early_depth_test == "on";
     options.occlusion_culling = vki::parse_occlusion_culling(occlusion);
     options.occlusion_survivors = vki::parse_occlusion_survivors(survivors);
+    options.pixel_batch = vki::parse_pixel_batch(pixel_batch);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
     std::vector<double> occlusion_sample, occlusion_rest, occlusion_survivors, survivor_binning;
     vki::FrameCounts counts;
     bool binned = false, tiles = false, deferred = false, occluding = false,
-         survivors_binned = false;
+         survivors_binned = false, pixels_batched = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
@@ -137,6 +143,7 @@ int main(int argc, char** argv) {
       deferred = f.deferred_shading;
       occluding = f.occlusion_culled;
       survivors_binned = f.survivors_binned;
+      pixels_batched = f.pixels_batched;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -157,6 +164,7 @@ int main(int argc, char** argv) {
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},
         {"survivors_binned", survivors_binned},
+        {"pixels_batched", pixels_batched},
         {"in_view", counts.in_view()},
         {"occluded", counts.occluded},
         {"large_footprint", counts.large},

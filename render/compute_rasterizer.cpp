@@ -176,7 +176,15 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
   choice.survivors_binned =
       choice.culled && survivor_count_pass_ &&
       (options_.occlusion_survivors == OcclusionSurvivors::Binned || large_keys);
+  choice.pixels_batched = options_.pixel_batch == PixelBatch::On ||
+                          (options_.pixel_batch == PixelBatch::Auto && !cpu_device && large_keys);
   return choice;
+}
+
+const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& pass,
+                                                    const PassChoice& passes) const {
+  if (!passes.pixels_batched) return pass;
+  return context_.pipeline(pass.spirv(), sizeof(uint64_t), pass1_constants(true));
 }
 
 // Room for a third of a chunk's spheres (~11 bytes a particle), at most kMostSurvivors (1 GiB):
@@ -236,7 +244,7 @@ void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, 
 // empty large-pass lists and bins; the keys and counters accumulate over the chunks.
 void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request,
                                       const PassChoice& passes, vk::Timestamps& timestamps) {
-  const auto [binned, tiles, occlusion, survivors_binned] = passes;
+  const auto [binned, tiles, occlusion, survivors_binned, pixels_batched] = passes;
   VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
   // Only this image's keys: the buffer keeps the size of the largest image rendered so far.
@@ -268,7 +276,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     if (tiles) {
       vk::Grid grid =
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
-      tile_pass_->dispatch(cb, &params, grid.x, grid.y);
+      pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
       record_small_pass(cb, request, params, c, passes, timestamps);
     }
@@ -294,7 +302,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     const uint64_t stride = glsl::kOcclusionSampleStride;
     const uint64_t samples = (count + stride - 1) / stride;
     vk::Grid grid = vk::grid_for((samples + kSmallGroup - 1) / kSmallGroup, max_groups);
-    small_pass_.dispatch(cb, &sample_params, grid.x, grid.y);
+    pass1(small_pass_, passes).dispatch(cb, &sample_params, grid.x, grid.y);
     vk::compute_to_compute_barrier(cb);
     const auto [across, down] = hiz_tiles(request);
     const uint64_t tiles = uint64_t{across} * down;
@@ -304,7 +312,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     timestamps.write(cb, chunk_stamp(chunk, kSampleEnd));
   }
   const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
-  (occlusion ? *occluded_pass_ : small_pass_).dispatch(cb, &params, grid.x, grid.y);
+  pass1(occlusion ? *occluded_pass_ : small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
   if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kRestEnd));
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
@@ -316,9 +324,9 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
       timestamps.write(cb, chunk_stamp(chunk, kSurvivorBinsEnd));
     }
     const uint64_t groups = (capacity + kSmallGroup - 1) / kSmallGroup;
-    survivors_pass_->dispatch(
-        cb, &survivor_params,
-        static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
+    pass1(*survivors_pass_, passes)
+        .dispatch(cb, &survivor_params,
+                  static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
     timestamps.write(cb, chunk_stamp(chunk, kSurvivorsEnd));
   }
 }
@@ -354,7 +362,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       request.quality == Quality::Fast ? static_cast<float>(request.splat_below_px) : 0.0f;
   p.pixels_per_tan = static_cast<float>(request.height / (2.0 * basis.tan_y));
   const PassChoice passes = choose_passes(request);
-  const auto [binned, tiles, occlusion, survivors_binned] = passes;
+  const auto [binned, tiles, occlusion, survivors_binned, pixels_batched] = passes;
   if (binned) {
     vk::reserve(context_, order_, largest_chunk_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
     vk::reserve(context_, bin_of_, largest_chunk_ * sizeof(uint32_t),
@@ -399,6 +407,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.shared_tiles = tiles;
   frame.occlusion_culled = occlusion;
   frame.survivors_binned = survivors_binned;
+  frame.pixels_batched = pixels_batched;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling
   // each chunk's sample pass's, then on GPUs its survivor list's.

@@ -89,6 +89,7 @@ class ComputeRasterizer {
   // Which of pass 1's variants a frame runs (choose_passes).
   struct PassChoice {
     bool binned = false, tiles = false, culled = false, survivors_binned = false;
+    bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
   void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
@@ -100,8 +101,14 @@ class ComputeRasterizer {
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint32_t survivor_capacity(uint64_t chunk) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
-  // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl).
-  std::vector<uint32_t> pass1_constants() const { return {!deferred_, options_.early_depth_test}; }
+  // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
+  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own).
+  std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const {
+    return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1};
+  }
+  // One of pass 1's pipelines as a frame runs it: `pass` itself (each pixel in turn), or the
+  // same shader batching pixels, created on first use.
+  const vk::ComputePipeline& pass1(const vk::ComputePipeline& pass, const PassChoice& passes) const;
 
   vk::Context& context_;
   RasterOptions options_;

@@ -59,6 +59,7 @@ struct Frame {
   bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
   bool occlusion_culled = false;  // pass 1 drew a sample first, then the rest culled behind it
   bool survivors_binned = false;  // and drew its survivor list sorted into screen bins
+  bool pixels_batched = false;    // pass 1 read kBatchedPixels keys ahead (RasterOptions)
 };
 
 }  // namespace vki

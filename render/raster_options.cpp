@@ -43,6 +43,10 @@ OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
                    "'");
 }
 
+PixelBatch parse_pixel_batch(const std::string& text) {
+  return parse_auto_on_off<PixelBatch>(text, "--pixel-batch");
+}
+
 DeferredShading parse_deferred_shading(const std::string& text) {
   return parse_auto_on_off<DeferredShading>(text, "--deferred-shading");
 }

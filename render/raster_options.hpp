@@ -46,6 +46,14 @@ constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
 // first (common/screen_bins.glsl). Auto: gathered on a CPU device; on GPUs listed, and binned
 // where the key image exceeds kAutoBinnedKeyBytes (docs/performance.md).
 enum class OcclusionSurvivors { Auto, Workgroup, List, Binned };
+// Whether pass 1 tests kBatchedPixels pixels of a footprint, and reads their keys, before it
+// updates the first (shaders/common/draw_particle.glsl), so that a thread waits on memory once a
+// batch instead of once a pixel. Auto: on GPUs where the key image exceeds kAutoBinnedKeyBytes
+// (0.93x at 100M @4096² on an H200, but 1.15x at 6M @1024², whose keys stay in cache:
+// docs/performance.md).
+enum class PixelBatch { Auto, On, Off };
+PixelBatch parse_pixel_batch(const std::string& text);  // `--pixel-batch auto|on|off`
+constexpr uint32_t kBatchedPixels = 4;
 // `--occlusion-survivors auto|workgroup|list|binned`
 OcclusionSurvivors parse_occlusion_survivors(const std::string& text);
 
@@ -65,6 +73,7 @@ struct RasterOptions {
   bool early_depth_test = true;
   OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
   OcclusionSurvivors occlusion_survivors = OcclusionSurvivors::Auto;
+  PixelBatch pixel_batch = PixelBatch::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it
   uint32_t large_groups = 1024;      // workgroups of the large pass (enough to fill an H100)

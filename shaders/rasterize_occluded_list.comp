@@ -12,19 +12,27 @@ layout(local_size_x = 128) in;
 #define VKI_GROUP_COUNTERS
 #include "common/draw_particle.glsl"
 
+shared uint group_listed, group_first;
+
 void main() {
   uint thread =
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
+  if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
   begin_group_counts();
   Footprint f;
   bool sampled = thread % kOcclusionSampleStride == 0u;
   bool draw = classify_particle(thread, thread < pc.params.count && !sampled, f);
   bool listed = draw && listable(f);
+  // The workgroup's footprints take one run of slots: each subgroup its part of it (a shared
+  // atomic), the workgroup the run (one atomic on the list's count).
   uvec4 ballot = subgroupBallot(listed);
   uint appended = subgroupBallotBitCount(ballot), first = 0u;
-  if (subgroupElect() && appended > 0u)
-    first = atomicAdd(Survivors(pc.params.survivors).count, appended);
-  uint slot = subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
+  if (subgroupElect() && appended > 0u) first = atomicAdd(group_listed, appended);
+  barrier();
+  if (gl_LocalInvocationID.x == 0u && group_listed > 0u)
+    group_first = atomicAdd(Survivors(pc.params.survivors).count, group_listed);
+  barrier();
+  uint slot = group_first + subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
   if (listed && slot < pc.params.survivor_capacity) {
     store_survivor(slot, f);
   } else if (draw) {

@@ -24,6 +24,8 @@ class ComputePipeline {
   // Binds the pipeline, pushes `constants` and dispatches `groups` workgroups.
   void dispatch(VkCommandBuffer cb, const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
                 uint32_t groups_z = 1) const;
+  // The embedded SPIR-V it was built from (for Context::pipeline's other specializations).
+  std::span<const uint32_t> spirv() const { return spirv_; }
 
  private:
   void release();
@@ -32,6 +34,7 @@ class ComputePipeline {
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   uint32_t push_constant_bytes_;
+  std::span<const uint32_t> spirv_;
 };
 
 // Splits `groups` workgroups into an (x, y) grid within the device's per-dimension limit; the

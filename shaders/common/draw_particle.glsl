@@ -14,6 +14,11 @@
 
 #include "survivor_list.glsl"
 
+// Pixels of a footprint a thread tests, and whose keys it reads, before it updates the first
+// (draw_footprint): more than 1 where the key image exceeds the cache, so that a thread waits on
+// memory once a batch, not once a pixel (RasterOptions::pixel_batch, docs/performance.md).
+layout(constant_id = 3) const uint kPixelBatch = 1u;
+
 #ifdef VKI_GROUP_COUNTERS
 // A shader defining VKI_GROUP_COUNTERS sums its workgroup's counts here (skipped, culled, large,
 // splats, occluded), between begin_group_counts() and flush_group_counts(), which adds them to
@@ -120,8 +125,29 @@ void draw_footprint(Footprint f) {
   // the tallest box times the widest.
   uint area = uint(box.z - box.x + 1) * uint(box.w - box.y + 1);
   int i = box.x, j = box.y;
-  for (uint q = 0u; q < area; ++q) {
-    raster_pixel(i, j, f.c, f.radius, index);
+  for (uint q = 0u; q < area; q += kPixelBatch) {
+    if (kPixelBatch == 1u) {
+      raster_pixel(i, j, f.c, f.radius, index);
+    } else {
+      ivec2 pixel[kPixelBatch];
+      float t[kPixelBatch];
+      uint64_t seen[kPixelBatch];
+      for (uint k = 0u; k < kPixelBatch; ++k) {
+        pixel[k] = ivec2(i, j);
+        t[k] = q + k < area ? ray_sphere_entry(pixel_ray(i, j), f.c, f.radius) : -1.0;
+        seen[k] = kEarlyDepthTest && t[k] > 0.0 ? read_key(i, j) : ~0ul;
+        if (k + 1u < kPixelBatch && ++i > box.z) {
+          i = box.x;
+          ++j;
+        }
+      }
+      for (uint k = 0u; k < kPixelBatch; ++k) {
+        if (t[k] > 0.0) {
+          write_key_read_ahead(pixel[k].x, pixel[k].y, t[k], pixel_ray(pixel[k].x, pixel[k].y), f.c,
+                               f.radius, index, seen[k]);
+        }
+      }
+    }
     if (++i > box.z) {
       i = box.x;
       ++j;

@@ -119,6 +119,14 @@ bool occluded(vec3 c, float r, ivec4 box) {
   if ((last.x - first.x + 1u) * (last.y - first.y + 1u) > 16u) return false;
   uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
   Hiz hiz = Hiz(p.hiz);
+  // Most boxes touch at most 2 x 2 tiles: their reads go out together, the corners (some of them
+  // the same tile), instead of one after another in the loop below.
+  if (last.x - first.x <= 1u && last.y - first.y <= 1u) {
+    uint top = first.y * p.hiz_tiles_x, bottom = last.y * p.hiz_tiles_x;
+    uint farthest = max(max(hiz.v[top + first.x], hiz.v[top + last.x]),
+                        max(hiz.v[bottom + first.x], hiz.v[bottom + last.x]));
+    return farthest < nearest;
+  }
   for (uint ty = first.y; ty <= last.y; ++ty)
     for (uint tx = first.x; tx <= last.x; ++tx)
       if (hiz.v[ty * p.hiz_tiles_x + tx] >= nearest) return false;
@@ -182,6 +190,17 @@ layout(constant_id = 0) const bool kPass1Shades = true;
 // (RasterOptions::early_depth_test; the image is the same either way).
 layout(constant_id = 1) const bool kEarlyDepthTest = true;
 
+// The payload of particle `index`'s key, seen at distance t along unit ray d: its RGBA8 shaded
+// here, its ID, or its index, shaded afterwards once per pixel (shade.comp).
+uint key_payload(float t, vec3 d, vec3 c, float r, bool splat, uint index) {
+  RasterParams p = pc.params;
+  uint payload = p.first_index + index;
+  if (p.payload == kPayloadId && p.ids != 0ul) payload = Ids(p.ids).v[index];
+  if (kPass1Shades && p.payload == kPayloadColor)
+    payload = shaded_payload(p, index, t, d, c, r, splat);
+  return payload;
+}
+
 // Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
 void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
   RasterParams p = pc.params;
@@ -197,12 +216,7 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
 #else
   if (kEarlyDepthTest && depth > row.k[pixel]) return;
 #endif
-  // Index keys are shaded afterwards, once per pixel (shade.comp).
-  uint payload = p.first_index + index;
-  if (p.payload == kPayloadId && p.ids != 0ul) payload = Ids(p.ids).v[index];
-  if (kPass1Shades && p.payload == kPayloadColor)
-    payload = shaded_payload(p, index, t, d, c, r, splat);
-  uint64_t key = depth | payload;
+  uint64_t key = depth | key_payload(t, d, c, r, splat, index);
 #ifdef VKI_SHARED_TILE
   // No second plain read here: shared atomics are cheap, and a read racing them need not see
   // all 64 bits of one value (the depth test above is safe either way: depths only decrease).
@@ -212,6 +226,35 @@ void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint 
   }
 #endif
   if (!kEarlyDepthTest || key < row.k[pixel]) atomicMin(row.k[pixel], key);
+}
+
+// The key of pixel (i, j) now, for write_key_read_ahead: in the workgroup's shared tile where it
+// has one, else in the image.
+uint64_t read_key(int i, int j) {
+#ifdef VKI_SHARED_TILE
+  int local = tile_slot(i, j);
+  if (local >= 0) return tile_keys[local];
+#endif
+  return Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul).k[uint(i)];
+}
+
+// write_key for a thread that read the pixel's key ahead (`seen`, from read_key; all ones
+// without the early depth test), among other pixels' reads (draw_footprint), instead of just
+// before: the tests are against `seen` alone, which can only be staler, never wrong.
+void write_key_read_ahead(int i, int j, float t, vec3 d, vec3 c, float r, uint index,
+                          uint64_t seen) {
+  uint64_t depth = uint64_t(floatBitsToUint(t)) << 32;
+  if (kEarlyDepthTest && depth > seen) return;
+  uint64_t key = depth | key_payload(t, d, c, r, false, index);
+  if (kEarlyDepthTest && key >= seen) return;
+#ifdef VKI_SHARED_TILE
+  int local = tile_slot(i, j);
+  if (local >= 0) {
+    atomicMin(tile_keys[local], key);
+    return;
+  }
+#endif
+  atomicMin(Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul).k[uint(i)], key);
 }
 
 void raster_pixel(int i, int j, vec3 c, float r, uint index) {

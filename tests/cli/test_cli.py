@@ -108,7 +108,7 @@ class GoodRunTest(CliTestCase):
         for key in ["large_footprint", "splats", "occluded"]:
             self.assertIsInstance(out["particles"][key], int, key)
         for key in ["screen_binned", "occlusion_culled", "survivors_binned", "shared_tiles",
-                    "deferred_shading"]:
+                    "deferred_shading", "pixels_batched"]:
             self.assertIsInstance(out[key], bool, key)
         self.assertIsNone(out["float32_input"])  # generated particles are float64
 

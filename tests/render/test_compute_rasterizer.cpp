@@ -370,6 +370,47 @@ TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
   }
 }
 
+// Reading kBatchedPixels keys ahead of their updates changes no pixel and no count, in every pass
+// that draws footprints: one thread a particle, the occlusion sample and its survivors (listed,
+// binned, gathered per workgroup), shared tiles, fast quality, no early depth test.
+TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
+  auto [name, p, r] = variant_scene(2.5);
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off, .occlusion_culling = OcclusionCulling::Off},
+      {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On},
+      {.occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::Binned},
+      {.deferred_shading = DeferredShading::Off,
+       .early_depth_test = false,
+       .occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::List},
+      {.occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::Workgroup}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions batched = variants[v], single = variants[v];
+      batched.pixel_batch = PixelBatch::On;
+      single.pixel_batch = PixelBatch::Off;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      const Frame a = ComputeRasterizer(context(), batched).render(p, r);
+      const Frame b = ComputeRasterizer(context(), single).render(p, r);
+      EXPECT_TRUE(a.pixels_batched);
+      EXPECT_FALSE(b.pixels_batched);
+      expect_same_frame(a, b);
+      EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+      EXPECT_EQ(a.counts.splats, b.counts.splats);
+    }
+  }
+  // Auto: on GPUs where the key image exceeds kAutoBinnedKeyBytes, never on CPU devices.
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  FrameRequest big = full_request(p, 2049, 2048, View::Iso);
+  ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, big).pixels_batched, !cpu_device);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, r).pixels_batched);
+  EXPECT_THROW(parse_pixel_batch("four"), UsageError);
+}
+
 // Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
 // for bit; in a scene this dense it drops many. It never applies to shared tiles.
 TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
