@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "workgroup", "list", "binned"}))
       ->capture_default_str();
   app.add_option("--pixel-batch", pixel_batch,
-                 "auto | on | off (read 4 pixels' keys ahead of their updates; auto: on GPUs for "
-                 "keys over 32 MiB)")
+                 "auto | on | off (read 4 pixels' keys ahead of their updates; auto: on GPUs in "
+                 "culled frames with keys over 32 MiB)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,

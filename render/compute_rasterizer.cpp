@@ -153,7 +153,9 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
 // large for the cache, where the spheres it drops save scattered key traffic
 // (an H100 frame whose keys stay in cache took 1.6x as long culled). Auto bins give a large key
 // image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned):
-// its survivor list is binned instead, where it is listed and the keys are as large.
+// its survivor list is binned instead, where it is listed and the keys are as large. Auto pixel
+// batches go to that frame too, whose scattered key reads miss the cache; where the keys stay
+// in cache or in bins, the batches' idle lanes and registers cost more than they hide.
 ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameRequest& request) const {
   PassChoice choice;
   if (graphics_pass_ || particle_count_ == 0) return choice;
@@ -176,8 +178,9 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
   choice.survivors_binned =
       choice.culled && survivor_count_pass_ &&
       (options_.occlusion_survivors == OcclusionSurvivors::Binned || large_keys);
-  choice.pixels_batched = options_.pixel_batch == PixelBatch::On ||
-                          (options_.pixel_batch == PixelBatch::Auto && !cpu_device && large_keys);
+  choice.pixels_batched =
+      options_.pixel_batch == PixelBatch::On ||
+      (options_.pixel_batch == PixelBatch::Auto && !cpu_device && choice.culled && large_keys);
   return choice;
 }
 

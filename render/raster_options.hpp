@@ -48,9 +48,11 @@ constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
 enum class OcclusionSurvivors { Auto, Workgroup, List, Binned };
 // Whether pass 1 tests kBatchedPixels pixels of a footprint, and reads their keys, before it
 // updates the first (shaders/common/draw_particle.glsl), so that a thread waits on memory once a
-// batch instead of once a pixel. Auto: on GPUs where the key image exceeds kAutoBinnedKeyBytes
-// (0.93x at 100M @4096² on an H200, but 1.15x at 6M @1024², whose keys stay in cache:
-// docs/performance.md).
+// batch instead of once a pixel. Auto: on GPUs in occlusion-culled frames whose key image
+// exceeds kAutoBinnedKeyBytes, where the key reads miss the cache (0.93x at 100M @4096² on an
+// H200); not where the keys stay in cache (1.13x at 6M @1024²) or screen bins keep their
+// accesses local (1.13x at 6M @4096²), nor on CPU devices (2.4x on lavapipe):
+// docs/performance.md.
 enum class PixelBatch { Auto, On, Off };
 PixelBatch parse_pixel_batch(const std::string& text);  // `--pixel-batch auto|on|off`
 constexpr uint32_t kBatchedPixels = 4;

@@ -402,12 +402,15 @@ TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
       EXPECT_EQ(a.counts.splats, b.counts.splats);
     }
   }
-  // Auto: on GPUs where the key image exceeds kAutoBinnedKeyBytes, never on CPU devices.
+  // Auto: on GPUs in culled frames whose key image exceeds kAutoBinnedKeyBytes; not in frames
+  // that are not culled, nor on CPU devices.
   const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   FrameRequest big = full_request(p, 2049, 2048, View::Iso);
   ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
-  EXPECT_EQ(ComputeRasterizer(context()).render(p, big).pixels_batched, !cpu_device);
-  EXPECT_FALSE(ComputeRasterizer(context()).render(p, r).pixels_batched);
+  const RasterOptions culled{.occlusion_culling = OcclusionCulling::On};
+  EXPECT_EQ(ComputeRasterizer(context(), culled).render(p, big).pixels_batched, !cpu_device);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, big).pixels_batched);
+  EXPECT_FALSE(ComputeRasterizer(context(), culled).render(p, r).pixels_batched);
   EXPECT_THROW(parse_pixel_batch("four"), UsageError);
 }
 
