@@ -1,7 +1,7 @@
 #version 460
 // Compute rasterizer, pass 1 after the occlusion sample, on GPUs (raster_params.glsl): one thread
 // per particle of the rest, in input or screen-binned order. The small footprints left to draw
-// are appended to the survivor list (one atomic a subgroup), which rasterize_survivors.comp draws
+// are appended to the survivor list (one atomic a workgroup), which rasterize_survivors.comp draws
 // next with every lane busy; large ones go to pass 2 from here, as do footprints past the
 // list's capacity to drawing in place. Its counts reach the counters once a workgroup
 // (VKI_GROUP_COUNTERS, common/draw_particle.glsl).

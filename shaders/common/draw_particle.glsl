@@ -15,8 +15,9 @@
 #include "survivor_list.glsl"
 
 // Pixels of a footprint a thread tests, and whose keys it reads, before it updates the first
-// (draw_footprint): more than 1 where the key image exceeds the cache, so that a thread waits on
-// memory once a batch, not once a pixel (RasterOptions::pixel_batch, docs/performance.md).
+// (draw_footprint): more than 1 where the key reads miss the cache (culled frames of large key
+// images), so that a thread waits on memory once a batch, not once a pixel
+// (RasterOptions::pixel_batch, docs/performance.md).
 layout(constant_id = 3) const uint kPixelBatch = 1u;
 
 #ifdef VKI_GROUP_COUNTERS
