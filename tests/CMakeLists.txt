@@ -31,6 +31,7 @@ endfunction()
 
 vkinsitu_vulkan_test(test_vk_core vk/test_vk_core.cpp)
 vkinsitu_vulkan_test(test_compute_rasterizer render/test_compute_rasterizer.cpp)
+vkinsitu_vulkan_test(test_pass1_variants render/test_pass1_variants.cpp)
 vkinsitu_vulkan_test(test_extremes render/test_extremes.cpp)
 vkinsitu_vulkan_test(test_graphics_renderer render/test_graphics_renderer.cpp)
 vkinsitu_vulkan_test(test_quality render/test_quality.cpp)

@@ -88,4 +88,13 @@ std::string write_failure_images(const std::string& name, const Frame& frame,
   return dir.string();
 }
 
+void expect_same_frame(const Frame& a, const Frame& b) {
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_EQ(a.counts.skipped, b.counts.skipped);
+  EXPECT_EQ(a.counts.culled, b.counts.culled);
+  EXPECT_EQ(a.counts.large, b.counts.large);
+}
+
 }  // namespace vki::test

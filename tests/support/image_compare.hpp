@@ -27,6 +27,13 @@ constexpr double kGrazing = 0.1;
 
 Comparison compare(const Frame& frame, const ReferenceImage& reference);
 
+// A test scene: the particles and the frame asked of them, named for failure images.
+struct Scene {
+  std::string name;
+  Particles particles;
+  FrameRequest request;
+};
+
 // A request for every output (RGBA, depth, IDs) with the camera fitted to the particles.
 FrameRequest full_request(const Particles& particles, uint32_t width, uint32_t height,
                           View view = View::Iso);
@@ -37,6 +44,9 @@ FrameRequest full_request(const Particles& particles, uint32_t width, uint32_t h
 // measured values, and on failure writes the images. Returns the comparison.
 Comparison expect_matches_reference(const std::string& name, const Frame& frame,
                                     const Particles& particles, const FrameRequest& request);
+
+// Two renders of one scene that must agree bit for bit: images, IDs and counters.
+void expect_same_frame(const Frame& a, const Frame& b);
 
 // Writes the three images for `name`; returns the folder they went to.
 std::string write_failure_images(const std::string& name, const Frame& frame,

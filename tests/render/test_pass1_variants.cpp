@@ -1,0 +1,197 @@
+// Pass 1's variants that must not change a pixel, in one dense scene: without the early depth
+// test, with keys read ahead in pixel batches, and occlusion culling in each of its forms. Each
+// renders the scene both ways and compares them bit for bit (test::expect_same_frame); the
+// variants against the reference are in test_compute_rasterizer.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "io/generators.hpp"
+#include "render/compute_rasterizer.hpp"
+#include "tests/support/image_compare.hpp"
+#include "tests/support/test_context.hpp"
+#include "util/error.hpp"
+
+namespace vki::test {
+namespace {
+
+class ComputeRasterizerTest : public ValidatedTest {};
+
+// The scene of the pass-1 variant tests: 20011 random spheres (radii scaled by `radius_scale`)
+// and one big enough for the large pass, with depth and IDs asked for and a splat threshold
+// that fast quality uses.
+Scene variant_scene(double radius_scale) {
+  Particles p = random_particles(20011, 17);
+  for (auto& s : p.spheres) s.radius *= radius_scale;
+  p.spheres[9] = {0.5, 0.5, 0.5, 0.15};  // a footprint for the large pass
+  FrameRequest r = full_request(p, 173, 131, View::Iso);
+  r.want_depth = r.want_ids = true;
+  r.splat_below_px = 1.5;
+  return {"variants", std::move(p), r};
+}
+
+// Without the early depth test (every covered pixel straight to its atomicMin) the keys are the
+// same bit for bit: the test only skips atomics that could not lower a key.
+TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
+  auto [name, p, r] = variant_scene(1.0);
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off},
+      {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
+      {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions without = variants[v];
+      without.early_depth_test = false;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      expect_same_frame(ComputeRasterizer(context(), without).render(p, r),
+                        ComputeRasterizer(context(), variants[v]).render(p, r));
+    }
+  }
+}
+
+// Reading kBatchedPixels keys ahead of their updates changes no pixel and no count, in every pass
+// that draws footprints: one thread a particle, the occlusion sample and its survivors (listed,
+// binned, gathered per workgroup), shared tiles, fast quality, no early depth test.
+TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
+  auto [name, p, r] = variant_scene(2.5);
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off, .occlusion_culling = OcclusionCulling::Off},
+      {.screen_bins = ScreenBins::On, .shared_tiles = SharedTiles::On},
+      {.occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::Binned},
+      {.deferred_shading = DeferredShading::Off,
+       .early_depth_test = false,
+       .occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::List},
+      {.occlusion_culling = OcclusionCulling::On,
+       .occlusion_survivors = OcclusionSurvivors::Workgroup}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions batched = variants[v], single = variants[v];
+      batched.pixel_batch = PixelBatch::On;
+      single.pixel_batch = PixelBatch::Off;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      const Frame a = ComputeRasterizer(context(), batched).render(p, r);
+      const Frame b = ComputeRasterizer(context(), single).render(p, r);
+      EXPECT_TRUE(a.pixels_batched);
+      EXPECT_FALSE(b.pixels_batched);
+      expect_same_frame(a, b);
+      EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+      EXPECT_EQ(a.counts.splats, b.counts.splats);
+    }
+  }
+  // Auto: on GPUs in culled frames whose key image exceeds kAutoBinnedKeyBytes; not in frames
+  // that are not culled, nor on CPU devices.
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  FrameRequest big = full_request(p, 2049, 2048, View::Iso);
+  ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
+  const RasterOptions culled{.occlusion_culling = OcclusionCulling::On};
+  EXPECT_EQ(ComputeRasterizer(context(), culled).render(p, big).pixels_batched, !cpu_device);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, big).pixels_batched);
+  EXPECT_FALSE(ComputeRasterizer(context(), culled).render(p, r).pixels_batched);
+  EXPECT_THROW(parse_pixel_batch("four"), UsageError);
+}
+
+// Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
+// for bit; in a scene this dense it drops many. It never applies to shared tiles.
+TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
+  auto [name, p, r] = variant_scene(2.5);  // overlapping: most spheres hidden
+  p.spheres[11].x = std::nan("");          // skipped, and counted so either way
+  const std::vector<RasterOptions> variants = {
+      {.screen_bins = ScreenBins::Off},
+      {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
+      {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::Off, .early_depth_test = false},
+      // The survivor list of GPUs, also with too little room (the rest drawn in place).
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::List},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .survivor_capacity = 100},
+      // The list sorted into screen bins: alone, beside the particles' own binned order in
+      // chunks, in bins that do not divide the image, and too small.
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::Binned,
+       .screen_bins_x = 7,
+       .chunk_particles = 3000},
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::Binned,
+       .survivor_capacity = 100},
+      {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Workgroup}};
+  for (Quality quality : {Quality::Exact, Quality::Fast}) {
+    r.quality = quality;
+    std::optional<uint64_t> unbinned_occluded;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      RasterOptions on = variants[v], off = variants[v];
+      on.occlusion_culling = OcclusionCulling::On;
+      off.occlusion_culling = OcclusionCulling::Off;
+      SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
+      const Frame culled = ComputeRasterizer(context(), on).render(p, r);
+      const Frame all = ComputeRasterizer(context(), off).render(p, r);
+      EXPECT_TRUE(culled.occlusion_culled);
+      EXPECT_FALSE(all.occlusion_culled);
+      EXPECT_EQ(culled.survivors_binned, on.occlusion_survivors == OcclusionSurvivors::Binned);
+      EXPECT_FALSE(all.survivors_binned);
+      expect_same_frame(culled, all);
+      EXPECT_EQ(culled.counts.splats, all.counts.splats);
+      EXPECT_EQ(all.counts.occluded, 0u);
+      if (quality == Quality::Exact) {
+        EXPECT_GT(culled.counts.occluded, p.size() / 4);
+      }
+      EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
+      // In input order and one chunk the sample, and so what is culled behind it, is the same
+      // however the survivors are drawn and counted (per subgroup, or per workgroup for the
+      // list).
+      if (on.screen_bins == ScreenBins::Off && on.chunk_particles == 0) {
+        if (!unbinned_occluded) unbinned_occluded = culled.counts.occluded;
+        EXPECT_EQ(culled.counts.occluded, *unbinned_occluded);
+      }
+    }
+  }
+  // Chunks colored by ID and shaded in pass 1, with a list larger than any chunk's survivors:
+  // a chunk drawing another's survivors (a list or bins not emptied between chunks) changes
+  // colours.
+  for (OcclusionSurvivors survivors : {OcclusionSurvivors::List, OcclusionSurvivors::Binned}) {
+    FrameRequest by_id = r;
+    by_id.quality = Quality::Exact;
+    by_id.style.color_by = ColorBy::Id;
+    RasterOptions on = {.screen_bins = ScreenBins::Off,
+                        .deferred_shading = DeferredShading::Off,
+                        .occlusion_culling = OcclusionCulling::On,
+                        .occlusion_survivors = survivors,
+                        .chunk_particles = 3000,
+                        .survivor_capacity = 3000};
+    RasterOptions off = on;
+    off.occlusion_culling = OcclusionCulling::Off;
+    expect_same_frame(ComputeRasterizer(context(), on).render(p, by_id),
+                      ComputeRasterizer(context(), off).render(p, by_id));
+  }
+  EXPECT_THROW(ComputeRasterizer(context(), {.survivor_capacity = (1u << 25) + 1}), UsageError);
+  const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
+                                                    .shared_tiles = SharedTiles::On,
+                                                    .occlusion_culling = OcclusionCulling::On})
+                          .render(p, r);
+  EXPECT_FALSE(tiles.occlusion_culled);
+  EXPECT_EQ(tiles.counts.occluded, 0u);
+  // Auto: on from kAutoOcclusionParticlesPerPixel particles a pixel, on a GPU only where the
+  // key image is too large for the cache (kAutoBinnedKeyBytes).
+  ASSERT_GT(double(p.size()), kAutoOcclusionParticlesPerPixel * 173 * 131);
+  const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, r).occlusion_culled, cpu_device);
+  FrameRequest sparse = full_request(p, 400, 400, View::Iso);
+  ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
+  EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
+  EXPECT_THROW(parse_occlusion_survivors("global"), UsageError);
+  EXPECT_EQ(parse_occlusion_survivors("list"), OcclusionSurvivors::List);
+  EXPECT_EQ(parse_occlusion_survivors("binned"), OcclusionSurvivors::Binned);
+}
+
+}  // namespace
+}  // namespace vki::test
