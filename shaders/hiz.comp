@@ -17,7 +17,7 @@ void main() {
   uint x0 = (tile % p.hiz_tiles_x) * kHizTileSide, y0 = (tile / p.hiz_tiles_x) * kHizTileSide;
   uint farthest = 0u;
   for (uint y = y0; y < min(y0 + kHizTileSide, p.height); ++y) {
-    Keys row = Keys(p.keys + (uint64_t(y) * p.width) * 8ul);
+    Keys row = key_row(y);
     for (uint x = x0; x < min(x0 + kHizTileSide, p.width); ++x)
       farthest = max(farthest, uint(row.k[x] >> 32));
   }

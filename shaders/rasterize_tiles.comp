@@ -28,7 +28,7 @@ void main() {
     uint64_t key = tile_keys[k];
     ivec2 at = tile_origin + ivec2(k % p.bin_width, k / p.bin_width);
     if (key == ~0ul || at.x >= int(p.width) || at.y >= int(p.height)) continue;
-    Keys row = Keys(p.keys + (uint64_t(at.y) * p.width) * 8ul);
+    Keys row = key_row(uint(at.y));
     if (key < row.k[at.x]) atomicMin(row.k[at.x], key);
   }
 }

@@ -49,6 +49,10 @@ uvec2 footprint_tiles(ivec4 box) {
 layout(push_constant, scalar) uniform Push { RasterParams params; }
 pc;
 
+// Row j of the key image, addressed on its own so that images of more than 2^32 pixels index
+// correctly.
+Keys key_row(uint j) { return Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul); }
+
 // The counter slot `n` (any number: it is reduced modulo kCounterSlots).
 RasterCounters counter_slot(uint n) {
   return RasterCounters(pc.params.counters +
@@ -204,8 +208,7 @@ uint key_payload(float t, vec3 d, vec3 c, float r, bool splat, uint index) {
 // Min-combines the key of particle `index` seen at distance t along unit ray d into pixel (i, j).
 void write_key(int i, int j, float t, vec3 d, vec3 c, float r, bool splat, uint index) {
   RasterParams p = pc.params;
-  // Address the row, so that images of more than 2^32 pixels index correctly.
-  Keys row = Keys(p.keys + (uint64_t(j) * p.width) * 8ul);
+  Keys row = key_row(uint(j));
   uint pixel = uint(i);
   uint64_t depth = uint64_t(floatBitsToUint(t)) << 32;
   // Early depth test before shading: keys only decrease, so a stale read costs at most an
@@ -235,12 +238,14 @@ uint64_t read_key(int i, int j) {
   int local = tile_slot(i, j);
   if (local >= 0) return tile_keys[local];
 #endif
-  return Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul).k[uint(i)];
+  return key_row(uint(j)).k[uint(i)];
 }
 
 // write_key for a thread that read the pixel's key ahead (`seen`, from read_key; all ones
 // without the early depth test), among other pixels' reads (draw_footprint), instead of just
-// before: the tests are against `seen` alone, which can only be staler, never wrong.
+// before: the tests are against `seen` alone, which can only be staler, never wrong. write_key
+// stays apart, with its second read: routed through here, one pixel at a time, it measured
+// 1.15x slower on an H200 (docs/performance.md, "Keys read ahead").
 void write_key_read_ahead(int i, int j, float t, vec3 d, vec3 c, float r, uint index,
                           uint64_t seen) {
   uint64_t depth = uint64_t(floatBitsToUint(t)) << 32;
@@ -254,7 +259,7 @@ void write_key_read_ahead(int i, int j, float t, vec3 d, vec3 c, float r, uint i
     return;
   }
 #endif
-  atomicMin(Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul).k[uint(i)], key);
+  atomicMin(key_row(uint(j)).k[uint(i)], key);
 }
 
 void raster_pixel(int i, int j, vec3 c, float r, uint index) {
