@@ -18,6 +18,7 @@ void main() {
   ivec2 in_tile = ivec2(lane % kTileSide, lane / kTileSide);
   for (uint k = gl_WorkGroupID.x; k < items; k += gl_NumWorkGroups.x) {
     uvec2 item = work.item[k];
+    if (item.x == kNoLargeItem) continue;
     vec4 sphere = Spheres(p.spheres).s[item.x];
     vec3 c;
     ivec4 box;

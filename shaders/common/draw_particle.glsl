@@ -116,6 +116,9 @@ void draw_footprint(Footprint f) {
     if (first + items <= p.large_tile_capacity && first + items >= first) {
       for (uint k = 0u; k < items; ++k) work.item[first + k] = uvec2(index, k * kTilesPerItem);
     } else {
+      // Only the footprint whose items straddle the capacity has slots to empty: unwritten,
+      // they would hold what an earlier frame left there.
+      for (uint k = first; k < p.large_tile_capacity; ++k) work.item[k] = uvec2(kNoLargeItem, 0u);
       LargeList list = LargeList(p.large_list);
       list.index[atomicAdd(list.count, 1u)] = index;
     }

@@ -39,6 +39,9 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) buffer LargeTiles {
   uint pad;
   uvec2 item[];  // (particle index, first tile of the footprint in row-major tile order)
 };
+// The particle index of a LargeTiles slot that holds no item: the slots below the capacity of
+// the footprint whose items run past it (draw_footprint), which pass 2 must skip.
+const uint kNoLargeItem = 0xffffffffu;
 
 // Tiles across a footprint box, and in it.
 uvec2 footprint_tiles(ivec4 box) {

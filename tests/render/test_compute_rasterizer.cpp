@@ -453,6 +453,29 @@ TEST_F(ComputeRasterizerTest, FramesOfChangingSizeGiveWhatFreshRasterizersGive) 
   }
 }
 
+// The large pass's tile items outlive a frame. A footprint whose items would run past the
+// capacity goes whole to the particle list, and the slots it was given below the capacity must
+// not be read as items: here they hold what the frame before left, items of particles this
+// frame does not have (small spheres of one item each; its own big sphere needs more items than
+// there are).
+TEST_F(ComputeRasterizerTest, OverflowingTileItemsDoNotDrawWhatTheLastFrameLeft) {
+  Particles before = random_particles(200, 29);
+  for (Sphere& s : before.spheres) s.radius = 0.02;
+  Particles big;
+  big.spheres = {{0.5, 0.5, 0.5, 0.4}};
+  FrameRequest r = full_request(before, 512, 384, View::Iso);
+  r.want_ids = true;
+  RasterOptions options;
+  options.large_threshold = 0;
+  options.large_tile_capacity = 3;
+  ComputeRasterizer kept(context(), options);
+  kept.render(before, r);
+  const Frame after = kept.render(big, r);
+  EXPECT_EQ(after.counts.large, 1u);
+  for (int64_t id : after.ids) ASSERT_LE(id, 0);
+  expect_same_frame(after, ComputeRasterizer(context(), options).render(big, r));
+}
+
 // Readback::Later leaves the decoded colour on the device; read_rgba brings the same pixels.
 TEST_F(ComputeRasterizerTest, LaterReadbackGivesTheSamePixels) {
   Particles p = random_particles(3000, 4);
