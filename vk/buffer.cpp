@@ -13,6 +13,11 @@ namespace {
 
 constexpr VkDeviceSize kStagingChunk = 64ull << 20;
 
+// What new host-visible memory holds when validation is on: a pass that reads what no pass (nor
+// the host) wrote then sees these bytes, as an index far outside any buffer, instead of the
+// zeros that fresh pages happen to hold. On lavapipe, where CI runs, that is all memory.
+constexpr int kPoisonByte = 0xa5;
+
 constexpr VkMemoryPropertyFlags kVisible =
     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
 
@@ -96,8 +101,10 @@ Buffer::Buffer(Context& context, VkDeviceSize size, MemoryIntent intent)
     check(vkBindBufferMemory(device, buffer_, memory_, 0), "vkBindBufferMemory");
 
     VkMemoryPropertyFlags props = context.memory_properties().memoryTypes[type].propertyFlags;
-    if ((props & kVisible) == kVisible)
+    if ((props & kVisible) == kVisible) {
       check(vkMapMemory(device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+      if (context.validation_enabled()) std::memset(mapped_, kPoisonByte, allocation_size_);
+    }
 
     auto address = make<VkBufferDeviceAddressInfo>(VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO);
     address.buffer = buffer_;

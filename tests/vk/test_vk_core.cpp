@@ -38,6 +38,18 @@ TEST_F(VkCore, BufferRoundTripsForEveryIntent) {
   }
 }
 
+// With validation on, new host-visible memory holds 0xa5 bytes, not what fresh pages happen to
+// hold, so shaders that read what nothing wrote go wrong in every test (vk/buffer.cpp).
+TEST_F(VkCore, ValidationPoisonsNewHostVisibleMemory) {
+  for (vk::MemoryIntent intent :
+       {vk::MemoryIntent::DeviceLocal, vk::MemoryIntent::Upload, vk::MemoryIntent::Readback}) {
+    vk::Buffer buffer(context(), 1000, intent);
+    if (!buffer.host_visible()) continue;  // device-only memory (a GPU's) is left as it comes
+    const auto* bytes = static_cast<const uint8_t*>(buffer.mapped());
+    EXPECT_TRUE(std::all_of(bytes, bytes + 1000, [](uint8_t b) { return b == 0xa5; }));
+  }
+}
+
 // Copies of several MiB run on all cores (vk/buffer.cpp, parallel_copy): an odd size at an odd
 // offset, split into ranges that start and end anywhere, must still land byte for byte.
 TEST_F(VkCore, LargeOddCopiesRoundTripOnEveryCore) {
