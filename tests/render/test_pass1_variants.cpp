@@ -85,12 +85,14 @@ TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
   }
   // Auto: on GPUs in culled frames whose key image exceeds kAutoBinnedKeyBytes; not in frames
   // that are not culled, nor on CPU devices.
+  // (Few particles in the big frames: only the choice is checked there.)
   const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  FrameRequest big = full_request(p, 2049, 2048, View::Iso);
+  const Particles few = random_particles(1000, 3);
+  FrameRequest big = full_request(few, 2049, 2048, View::Iso);
   ASSERT_GT(uint64_t{big.width} * big.height * 8, kAutoBinnedKeyBytes);
   const RasterOptions culled{.occlusion_culling = OcclusionCulling::On};
-  EXPECT_EQ(ComputeRasterizer(context(), culled).render(p, big).pixels_batched, !cpu_device);
-  EXPECT_FALSE(ComputeRasterizer(context()).render(p, big).pixels_batched);
+  EXPECT_EQ(ComputeRasterizer(context(), culled).render(few, big).pixels_batched, !cpu_device);
+  EXPECT_FALSE(ComputeRasterizer(context()).render(few, big).pixels_batched);
   EXPECT_FALSE(ComputeRasterizer(context(), culled).render(p, r).pixels_batched);
   EXPECT_THROW(parse_pixel_batch("four"), UsageError);
 }
