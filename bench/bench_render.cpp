@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
     std::vector<double> upload, render, binning, shading, resolve, readback, total;
-    std::vector<double> occlusion_sample, occlusion_rest, occlusion_survivors, survivor_binning;
+    std::vector<double> occluders, occlusion_cull, occlusion_survivors, survivor_binning;
     vki::FrameCounts counts;
     bool binned = false, tiles = false, deferred = false, occluding = false,
          survivors_binned = false, pixels_batched = false;
@@ -130,8 +130,8 @@ int main(int argc, char** argv) {
       render.push_back(f.timings.render_ms.value_or(0));
       binning.push_back(f.timings.binning_ms.value_or(0));
       shading.push_back(f.timings.shading_ms.value_or(0));
-      occlusion_sample.push_back(f.timings.occlusion_sample_ms.value_or(0));
-      occlusion_rest.push_back(f.timings.occlusion_rest_ms.value_or(0));
+      occluders.push_back(f.timings.occluders_ms.value_or(0));
+      occlusion_cull.push_back(f.timings.occlusion_cull_ms.value_or(0));
       occlusion_survivors.push_back(f.timings.occlusion_survivors_ms.value_or(0));
       survivor_binning.push_back(f.timings.survivor_binning_ms.value_or(0));
       resolve.push_back(f.timings.resolve_ms.value_or(0));
@@ -174,8 +174,8 @@ int main(int argc, char** argv) {
           {"render", median(render)},
           {"binning", median(binning)},
           {"shading", median(shading)},
-          {"occlusion_sample", median(occlusion_sample)},
-          {"occlusion_rest", median(occlusion_rest)},
+          {"occluders", median(occluders)},
+          {"occlusion_cull", median(occlusion_cull)},
           {"occlusion_survivors", median(occlusion_survivors)},
           {"survivor_binning", median(survivor_binning)},
           {"resolve", median(resolve)},

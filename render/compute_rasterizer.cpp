@@ -24,13 +24,12 @@ static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
-                   kHizGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
 // Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each). The
 // list's entries (32 bytes each) are at most kMostSurvivors.
 constexpr uint64_t kSurvivorGroups = 4096, kMostSurvivors = uint64_t{1} << 25;
 
-// Occlusion culling's hiz tiles across and down an image (hiz.comp).
+// Occlusion culling's hiz tiles across and down an image (occluders.comp).
 std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
   const uint32_t side = glsl::kHizTileSide;
   return {(request.width + side - 1) / side, (request.height + side - 1) / side};
@@ -76,9 +75,9 @@ bool use_deferred_shading(DeferredShading choice) { return choice != DeferredSha
 enum ChunkStamp : uint32_t {
   kBinsStart,
   kBinsEnd,
-  kSampleStart,  // occlusion culling: the sample pass and the hiz tiles
-  kSampleEnd,    // then the rest of pass 1, culled behind them
-  kRestEnd,      // then on GPUs the survivor list's pass: its binning, if binned, then drawing
+  kOccludersStart,  // occlusion culling: the hiz marks of every particle
+  kOccludersEnd,    // then pass 1, culled behind them
+  kCullEnd,         // then on GPUs the survivor list's pass: its binning, if binned, then drawing
   kSurvivorBinsEnd,
   kSurvivorsEnd,
   kChunkStamps
@@ -103,7 +102,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
       bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
       bin_scatter_pass_(context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t))),
-      hiz_pass_(context.pipeline(shaders::hiz(), sizeof(uint64_t))),
+      occluders_pass_(context.pipeline(shaders::occluders(), sizeof(uint64_t))),
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
@@ -254,6 +253,9 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   const VkDeviceSize key_bytes = uint64_t{request.width} * request.height * sizeof(uint64_t);
   vkCmdFillBuffer(cb, keys_.handle(), 0, key_bytes, 0xffffffffu);
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
+  // The hiz marks hold over the whole frame, since keys only decrease: each chunk's cull behind
+  // those of the chunks before and its own.
+  if (occlusion) vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request), 0xffffffffu);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     if (c > 0)
       vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
@@ -281,7 +283,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, request, params, c, passes, timestamps);
+      record_small_pass(cb, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -289,37 +291,26 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   keys_written_barrier(cb, raster_stages);
 }
 
-// Pass 1 one thread per particle; with occlusion culling, first the sample of the particles
-// (its own RasterParams slot: render_keys), then the farthest depth of each tile, then the rest
-// (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then its survivors, binned or
-// not, from a third slot).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
-                                          uint64_t params, size_t chunk, const PassChoice& passes,
-                                          vk::Timestamps& timestamps) {
+// Pass 1 one thread per particle; with occlusion culling, first every particle's hiz marks, then
+// pass 1 culled behind them (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then
+// its survivors, binned or not, from a second slot).
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
+                                          const PassChoice& passes, vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
-  if (occlusion) {
-    timestamps.write(cb, chunk_stamp(chunk, kSampleStart));
-    const uint64_t sample_params = params + chunks_.size() * sizeof(glsl::RasterParams);
-    const uint64_t stride = glsl::kOcclusionSampleStride;
-    const uint64_t samples = (count + stride - 1) / stride;
-    vk::Grid grid = vk::grid_for((samples + kSmallGroup - 1) / kSmallGroup, max_groups);
-    pass1(small_pass_, passes).dispatch(cb, &sample_params, grid.x, grid.y);
-    vk::compute_to_compute_barrier(cb);
-    const auto [across, down] = hiz_tiles(request);
-    const uint64_t tiles = uint64_t{across} * down;
-    grid = vk::grid_for((tiles + kHizGroup - 1) / kHizGroup, max_groups);
-    hiz_pass_.dispatch(cb, &params, grid.x, grid.y);
-    vk::compute_to_compute_barrier(cb);
-    timestamps.write(cb, chunk_stamp(chunk, kSampleEnd));
-  }
   const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
+  if (occlusion) {
+    timestamps.write(cb, chunk_stamp(chunk, kOccludersStart));
+    occluders_pass_.dispatch(cb, &params, grid.x, grid.y);
+    vk::compute_to_compute_barrier(cb);
+    timestamps.write(cb, chunk_stamp(chunk, kOccludersEnd));
+  }
   pass1(occlusion ? *occluded_pass_ : small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
-  if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kRestEnd));
+  if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
-    const uint64_t survivor_params = params + 2 * chunks_.size() * sizeof(glsl::RasterParams);
+    const uint64_t survivor_params = params + chunks_.size() * sizeof(glsl::RasterParams);
     const uint64_t capacity = survivor_capacity(largest_chunk_);
     if (passes.survivors_binned) {
       record_screen_bins(cb, survivor_params, capacity, *survivor_count_pass_,
@@ -412,10 +403,10 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.survivors_binned = survivors_binned;
   frame.pixels_batched = pixels_batched;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
-  // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling
-  // each chunk's sample pass's, then on GPUs its survivor list's.
+  // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling on
+  // GPUs each chunk's survivor list's.
   const size_t chunks = chunks_.size();
-  const size_t slots_per_chunk = occlusion ? (survivors_pass_ ? 3 : 2) : 1;
+  const size_t slots_per_chunk = occlusion && survivors_pass_ ? 2 : 1;
   vk::reserve(context_, params_, slots_per_chunk * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
@@ -426,23 +417,18 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.bin_group_particles = bin_group_particles(chunk.count);
     p.first_index = static_cast<uint32_t>(chunk.first);
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
-    p.occlusion_pass = occlusion ? glsl::kOcclusionRest : glsl::kOcclusionAll;
+    p.occlusion_pass = occlusion ? glsl::kOcclusionCulled : glsl::kOcclusionAll;
     std::memcpy(slots + c * sizeof p, &p, sizeof p);
-    if (occlusion) {
-      p.occlusion_pass = glsl::kOcclusionSample;
-      std::memcpy(slots + (chunks + c) * sizeof p, &p, sizeof p);
-    }
     if (occlusion && survivors_pass_) {
       // The survivor list's passes: its sort into screen bins, and its drawing, in the binned
       // order or in the list's own.
       glsl::RasterParams q = p;
-      q.occlusion_pass = glsl::kOcclusionRest;
       q.order = survivors_binned ? survivor_order_.address() : 0;
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
       q.bin_of = p.survivor_bin_of;
       q.segments = 0;
       q.bin_group_particles = bin_group_particles(q.survivor_capacity);
-      std::memcpy(slots + (2 * chunks + c) * sizeof q, &q, sizeof q);
+      std::memcpy(slots + (chunks + c) * sizeof q, &q, sizeof q);
     }
   }
 
@@ -477,13 +463,13 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     };
     if (binned) frame.timings.binning_ms = over_chunks(kBinsStart, kBinsEnd);
     if (occlusion) {
-      frame.timings.occlusion_sample_ms = over_chunks(kSampleStart, kSampleEnd);
-      frame.timings.occlusion_rest_ms = over_chunks(kSampleEnd, kRestEnd);
+      frame.timings.occluders_ms = over_chunks(kOccludersStart, kOccludersEnd);
+      frame.timings.occlusion_cull_ms = over_chunks(kOccludersEnd, kCullEnd);
     }
     if (occlusion && survivors_pass_)
-      frame.timings.occlusion_survivors_ms = over_chunks(kRestEnd, kSurvivorsEnd);
+      frame.timings.occlusion_survivors_ms = over_chunks(kCullEnd, kSurvivorsEnd);
     if (survivors_binned)
-      frame.timings.survivor_binning_ms = over_chunks(kRestEnd, kSurvivorBinsEnd);
+      frame.timings.survivor_binning_ms = over_chunks(kCullEnd, kSurvivorBinsEnd);
   }
   glsl::RasterCounters slots[glsl::kCounterSlots], counters{};
   std::memcpy(slots, counters_.mapped(), sizeof slots);

@@ -28,7 +28,7 @@ struct FrameCounts {
   uint64_t culled = 0;    // behind the eye, containing the eye, or covering no pixel center
   uint64_t large = 0;     // drawn by the large-footprint pass
   uint64_t splats = 0;    // drawn as one-pixel splats (fast quality)
-  uint64_t occluded = 0;  // in view, skipped behind the occlusion sample's keys (not drawn)
+  uint64_t occluded = 0;  // in view, skipped behind occlusion culling's hiz marks (not drawn)
   uint64_t in_view() const { return input - skipped - culled; }
 };
 
@@ -38,9 +38,9 @@ struct FrameTimings {
   std::optional<double> render_ms;
   std::optional<double> binning_ms;  // the part of render_ms spent in the screen-bin sort
   std::optional<double> shading_ms;  // the part of render_ms spent in deferred shading
-  // With occlusion culling, the parts of render_ms in its sample pass and hiz tiles, in the rest
-  // of pass 1 culled behind them, and (GPUs) in drawing the survivor list.
-  std::optional<double> occlusion_sample_ms, occlusion_rest_ms, occlusion_survivors_ms;
+  // With occlusion culling, the parts of render_ms in its hiz marks (every particle an
+  // occluder), in pass 1 culled behind them, and (GPUs) in drawing the survivor list.
+  std::optional<double> occluders_ms, occlusion_cull_ms, occlusion_survivors_ms;
   std::optional<double> survivor_binning_ms;  // of occlusion_survivors_ms, sorting the list
   std::optional<double> resolve_ms;
   double readback_ms = 0;
@@ -57,7 +57,7 @@ struct Frame {
   bool screen_binned = false;     // pass 1 read the particles in screen-binned order
   bool shared_tiles = false;      // and drew them into shared key tiles (rasterize_tiles.comp)
   bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
-  bool occlusion_culled = false;  // pass 1 drew a sample first, then the rest culled behind it
+  bool occlusion_culled = false;  // pass 1 dropped spheres behind every particle's hiz marks
   bool survivors_binned = false;  // and drew its survivor list sorted into screen bins
   bool pixels_batched = false;    // pass 1 read kBatchedPixels keys ahead (RasterOptions)
 };

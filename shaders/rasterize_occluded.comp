@@ -1,6 +1,6 @@
 #version 460
-// Compute rasterizer, pass 1 after the occlusion sample (raster_params.glsl): one thread per
-// particle of the rest, in input or screen-binned order. The spheres left to draw are gathered
+// Compute rasterizer, pass 1 with occlusion culling, after the hiz marks (raster_params.glsl): one
+// thread per particle, in input or screen-binned order. The spheres left to draw are gathered
 // in shared memory first, so that the workgroup's first threads draw them all and its last
 // subgroups (or SIMD vectors) have none: threads of dropped spheres would otherwise idle beside
 // their subgroup's drawing ones. Apart from rasterize_small.comp, whose pipeline a barrier
@@ -20,8 +20,7 @@ void main() {
   if (gl_LocalInvocationID.x == 0u) survivor_count = 0u;
   barrier();
   Footprint f;
-  bool sampled = thread % kOcclusionSampleStride == 0u;
-  if (classify_particle(thread, thread < pc.params.count && !sampled, f))
+  if (classify_particle(thread, thread < pc.params.count, f))
     survivors[atomicAdd(survivor_count, 1u)] = f;
   barrier();
   if (gl_LocalInvocationID.x < survivor_count) draw_footprint(survivors[gl_LocalInvocationID.x]);

@@ -1,10 +1,10 @@
 #version 460
-// Compute rasterizer, pass 1 after the occlusion sample, on GPUs (raster_params.glsl): one thread
-// per particle of the rest, in input or screen-binned order. The small footprints left to draw
-// are appended to the survivor list (one atomic a workgroup), which rasterize_survivors.comp draws
-// next with every lane busy; large ones go to pass 2 from here, as do footprints past the
-// list's capacity to drawing in place. Its counts reach the counters once a workgroup
-// (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
+// Compute rasterizer, pass 1 with occlusion culling on GPUs, after the hiz marks
+// (raster_params.glsl): one thread per particle, in input or screen-binned order. The small
+// footprints left to draw are appended to the survivor list (one atomic a workgroup), which
+// rasterize_survivors.comp draws next with every lane busy; large ones go to pass 2 from here, as
+// do footprints past the list's capacity to drawing in place. Its counts reach the counters once a
+// workgroup (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
@@ -20,8 +20,7 @@ void main() {
   if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
   begin_group_counts();
   Footprint f;
-  bool sampled = thread % kOcclusionSampleStride == 0u;
-  bool draw = classify_particle(thread, thread < pc.params.count && !sampled, f);
+  bool draw = classify_particle(thread, thread < pc.params.count, f);
   bool listed = draw && listable(f);
   // The workgroup's footprints take one run of slots: each subgroup its part of it (a shared
   // atomic), the workgroup the run (one atomic on the list's count).

@@ -1,7 +1,7 @@
 #version 460
 // Compute rasterizer, pass 1: one thread per particle, in input or screen-binned order
-// (common/draw_particle.glsl); with occlusion culling, the sample of the particles
-// (raster_params.glsl; rasterize_occluded.comp draws the rest).
+// (common/draw_particle.glsl); with occlusion culling, rasterize_occluded.comp instead
+// (raster_params.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
@@ -11,11 +11,5 @@ layout(local_size_x = 128) in;
 void main() {
   uint thread =
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
-  uint count = pc.params.count, stride = kOcclusionSampleStride;
-  if (pc.params.occlusion_pass == kOcclusionSample) {
-    uint samples = count / stride + (count % stride != 0u ? 1u : 0u);
-    draw_particle(thread * stride, thread < samples);
-  } else {
-    draw_particle(thread, thread < count);
-  }
+  draw_particle(thread, thread < pc.params.count);
 }

@@ -1,7 +1,7 @@
 // Pass 1's work for one particle, shared by the one-thread-per-particle pass (rasterize_small.comp)
 // and the shared-tile pass (rasterize_tiles.comp): skips invalid particles, draws sub-pixel ones
-// as one-pixel splats in fast quality, culls those that cover no pixel center (and, after the
-// occlusion sample, those behind its keys: raster_params.glsl), draws footprints of
+// as one-pixel splats in fast quality, culls those that cover no pixel center (and, with
+// occlusion culling, those behind the hiz marks: raster_params.glsl), draws footprints of
 // up to large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as
 // work items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over
 // hundreds of workgroups. If the item list is full the particle goes to the whole-particle list
@@ -75,7 +75,7 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   }
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
-  bool hidden = p.occlusion_pass == kOcclusionRest && drawn && !splat_done && !large &&
+  bool hidden = p.occlusion_pass == kOcclusionCulled && drawn && !splat_done && !large &&
                 occluded(c, sphere.w, box);
 
   // Count per subgroup, one atomic each (global, or in group_counts), while control flow is

@@ -112,26 +112,29 @@ bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
   return box.x <= box.z && box.y <= box.w;
 }
 
-// Occlusion culling (kOcclusionRest): whether the sphere (centre c in camera space, radius r,
-// pixel box `box`) lies entirely beyond the farthest key depth of every hiz tile its box touches,
-// so that it cannot lower any key. Its nearest point is |c| - r away; every entry distance
-// ray_sphere_entry computes is at least that, less rounding of a few ulps, and the margin below
-// is far wider. Spheres the eye is within 1% of their distance from (where |c| - r would lose
-// its precision) and boxes over many tiles are drawn as they are.
+// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
+// pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches (occluders.comp:
+// at least the farthest key the tile will hold), so that it cannot win any pixel. Its nearest point
+// is |c| - r away; every entry distance ray_sphere_entry computes is at least that, less rounding
+// of a few ulps, and the margin below is far wider. Spheres the eye is within 1% of their distance
+// from (where |c| - r would lose its precision) and boxes over many tiles are drawn as they are.
 bool occluded(vec3 c, float r, ivec4 box) {
   RasterParams p = pc.params;
   float len = length(c), gap = len - r;
   if (!(gap >= 0.01 * len) || !finite(gap)) return false;
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
-  if ((last.x - first.x + 1u) * (last.y - first.y + 1u) > 16u) return false;
+  uvec2 span = last - first;
+  if ((span.x + 1u) * (span.y + 1u) > 25u) return false;
   uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
   Hiz hiz = Hiz(p.hiz);
-  // Most boxes touch at most 2 x 2 tiles: their reads go out together, the corners (some of them
-  // the same tile), instead of one after another in the loop below.
-  if (last.x - first.x <= 1u && last.y - first.y <= 1u) {
-    uint top = first.y * p.hiz_tiles_x, bottom = last.y * p.hiz_tiles_x;
-    uint farthest = max(max(hiz.v[top + first.x], hiz.v[top + last.x]),
-                        max(hiz.v[bottom + first.x], hiz.v[bottom + last.x]));
+  // Most boxes touch at most 3 x 3 tiles: their reads go out together (some of them of the same
+  // tile), instead of one after another in the loop below.
+  if (span.x <= 2u && span.y <= 2u) {
+    uint farthest = 0u;
+    for (uint k = 0u; k < 9u; ++k) {
+      uvec2 tile = first + min(uvec2(k % 3u, k / 3u), span);
+      farthest = max(farthest, hiz.v[tile.y * p.hiz_tiles_x + tile.x]);
+    }
     return farthest < nearest;
   }
   for (uint ty = first.y; ty <= last.y; ++ty)

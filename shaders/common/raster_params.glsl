@@ -50,8 +50,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint bins_y;               // screen bins down the image; bins_x * bins_y <= kScreenBins
   uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
   uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
-  uint occlusion_pass;       // kOcclusion*: which of the chunk's slots pass 1 draws, and how
-  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its farthest key depth, or 0
+  uint occlusion_pass;       // kOcclusion*: whether pass 1 culls behind the hiz marks
+  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its least mark, or 0
   uint hiz_tiles_x;          // hiz tiles across the image
   uint survivor_capacity;    // footprints `survivors` holds
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
@@ -59,24 +59,24 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
 };
 const uint kRasterParamsBytes = 264u;
 
-// Occlusion culling (rasterize_small.comp, hiz.comp, rasterize_occluded.comp): pass 1 first draws a
-// sample of the particles (every kOcclusionSampleStride-th slot), hiz.comp then keeps the farthest
-// depth of each kHizTileSide x kHizTileSide tile of the keys, and pass 1 draws the rest, dropping
-// every sphere whose nearest point lies beyond the farthest depth of all the tiles its box touches:
-// keys only decrease, so such a sphere cannot win a pixel (the image is the same bit for bit).
-// The spheres left to draw (survivors) are drawn in one of two ways, so that dropped ones do not
-// leave lanes idle beside drawing ones. On a CPU device rasterize_occluded.comp gathers each
-// workgroup's survivors in shared memory and its first threads draw them (a global list measured
-// 1.5x slower there when each survivor was read and projected twice: docs/performance.md). On a
-// GPU that idles most of each workgroup's subgroups, and too few are left to hide the key reads'
-// latency, so rasterize_occluded_list.comp appends the survivors' footprints to a list that
+// Occlusion culling (occluders.comp, rasterize_occluded.comp): a first pass has every particle
+// mark the kHizTileSide x kHizTileSide pixel tiles (the hiz) that its silhouette covers with an
+// upper bound of its depth there, keeping each tile's least mark: the farthest the tile's keys can
+// be once the frame is drawn. Pass 1 then drops every sphere whose nearest point lies beyond the
+// marks of all the tiles its box touches: keys only decrease, so such a sphere cannot win a pixel
+// (the image is the same bit for bit). Marks from every particle cull far more than the keys of
+// a drawn sample did (docs/performance.md), and cost no pixel tests. The spheres left to draw
+// (survivors) are drawn in one of two ways, so that dropped ones do not leave lanes idle beside
+// drawing ones. On a CPU device rasterize_occluded.comp gathers each workgroup's survivors in
+// shared memory and its first threads draw them (a global list measured 1.5x slower there when
+// each survivor was read and projected twice). On a GPU that idles most of each workgroup's
+// subgroups, and too few are left to hide the key reads' latency, so
+// rasterize_occluded_list.comp appends the survivors' footprints to a list that
 // rasterize_survivors.comp then draws with every subgroup full; where the key image exceeds the
 // cache, after the binning passes sorted the list into screen bins (common/screen_bins.glsl).
 const uint kOcclusionAll = 0u;     // every slot, no culling
-const uint kOcclusionSample = 1u;  // the sample: thread t draws slot t * kOcclusionSampleStride
-const uint kOcclusionRest = 2u;    // every other slot, dropped where hidden behind hiz
-const uint kOcclusionSampleStride = 8u;
-const uint kHizTileSide = 4u;
+const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
+const uint kHizTileSide = 2u;
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
 // the host sums, so that millions of threads do not serialize on one address.
@@ -89,7 +89,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounte
   uint culled;    // behind the eye, containing the eye, or outside the image
   uint large;     // footprints sent to the large pass
   uint splats;    // drawn as one-pixel splats (fast quality)
-  uint occluded;  // in view, behind the keys the occlusion sample drew (kOcclusionRest)
+  uint occluded;  // in view, behind the hiz marks of occlusion culling (kOcclusionCulled)
   uint pad[3];
 };
 const uint kRasterCountersBytes = 32u;

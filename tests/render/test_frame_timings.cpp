@@ -76,17 +76,16 @@ TEST_F(FrameTimingsTest, EachPassThatRanIsTimed) {
     ASSERT_TRUE(t.render_ms.has_value());
     expect_part("binning", t.binning_ms, v.binned, t);
     expect_part("shading", t.shading_ms, true, t);  // deferred: the default
-    expect_part("occlusion sample", t.occlusion_sample_ms, v.culled, t);
-    expect_part("occlusion rest", t.occlusion_rest_ms, v.culled, t);
+    expect_part("occluders", t.occluders_ms, v.culled, t);
+    expect_part("occlusion cull", t.occlusion_cull_ms, v.culled, t);
     expect_part("occlusion survivors", t.occlusion_survivors_ms, v.listed, t);
     // The survivor list's sort is a part of the survivors' time.
     expect_part("survivor binning", t.survivor_binning_ms, v.survivors_binned, t);
     if (v.survivors_binned) {
       EXPECT_LE(*t.survivor_binning_ms, *t.occlusion_survivors_ms);
     }
-    const double parts = t.binning_ms.value_or(0) + *t.shading_ms +
-                         t.occlusion_sample_ms.value_or(0) + t.occlusion_rest_ms.value_or(0) +
-                         t.occlusion_survivors_ms.value_or(0);
+    const double parts = t.binning_ms.value_or(0) + *t.shading_ms + t.occluders_ms.value_or(0) +
+                         t.occlusion_cull_ms.value_or(0) + t.occlusion_survivors_ms.value_or(0);
     EXPECT_LE(parts, *t.render_ms * (1 + 1e-9));
   }
 }

@@ -52,7 +52,7 @@ TEST_F(ComputeRasterizerTest, WithoutEarlyDepthTestTheImageIsTheSame) {
 }
 
 // Reading kBatchedPixels keys ahead of their updates changes no pixel and no count, in every pass
-// that draws footprints: one thread a particle, the occlusion sample and its survivors (listed,
+// that draws footprints: one thread a particle, occlusion culling's survivors (listed,
 // binned, gathered per workgroup), shared tiles, fast quality, no early depth test.
 TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);
@@ -95,6 +95,33 @@ TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
   EXPECT_FALSE(ComputeRasterizer(context()).render(few, big).pixels_batched);
   EXPECT_FALSE(ComputeRasterizer(context(), culled).render(p, r).pixels_batched);
   EXPECT_THROW(parse_pixel_batch("four"), UsageError);
+}
+
+// Every particle is an occluder (occluders.comp): the small spheres right behind a big one are
+// all culled, those in front of it and the big one itself none, and the image is as unculled.
+TEST_F(ComputeRasterizerTest, OcclusionCullingDropsWhatABigSphereHides) {
+  Particles p;
+  p.spheres.push_back({0, 0, 0, 1.0});  // ~11.6 pixels across its inner disk
+  const int behind = 16;
+  for (int k = 0; k < behind; ++k)
+    p.spheres.push_back({0.15 * (k % 4) - 0.225, 0.15 * (k / 4) - 0.225, -3.0 - 0.1 * k, 0.1});
+  for (int k = 0; k < 9; ++k)  // apart from each other, at one depth
+    p.spheres.push_back({0.25 * (k % 3) - 0.25, 0.25 * (k / 3) - 0.25, 3.0, 0.1});
+  FrameRequest r;
+  r.width = r.height = 256;
+  r.camera = {{0, 0, 30}, {0, 0, 0}, {0, 1, 0}, 40};
+  r.want_ids = true;
+  for (OcclusionSurvivors survivors : {OcclusionSurvivors::Workgroup, OcclusionSurvivors::List}) {
+    SCOPED_TRACE(int(survivors));
+    RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
+                        .occlusion_survivors = survivors};
+    RasterOptions off = on;
+    off.occlusion_culling = OcclusionCulling::Off;
+    const Frame culled = ComputeRasterizer(context(), on).render(p, r);
+    EXPECT_EQ(culled.counts.in_view(), p.size());
+    EXPECT_EQ(culled.counts.occluded, uint64_t{behind});
+    expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
+  }
 }
 
 // Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
@@ -147,10 +174,10 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
         EXPECT_GT(culled.counts.occluded, p.size() / 4);
       }
       EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
-      // In input order and one chunk the sample, and so what is culled behind it, is the same
-      // however the survivors are drawn and counted (per subgroup, or per workgroup for the
-      // list).
-      if (on.screen_bins == ScreenBins::Off && on.chunk_particles == 0) {
+      // In one chunk the hiz marks, and so what is culled behind them, are the same in any
+      // order and however the survivors are drawn and counted (per subgroup, or per workgroup
+      // for the list).
+      if (on.chunk_particles == 0) {
         if (!unbinned_occluded) unbinned_occluded = culled.counts.occluded;
         EXPECT_EQ(culled.counts.occluded, *unbinned_occluded);
       }
