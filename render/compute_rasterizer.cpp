@@ -102,7 +102,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
       bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
       bin_scatter_pass_(context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t))),
-      occluders_pass_(context.pipeline(shaders::occluders(), sizeof(uint64_t))),
+      occluders_pass_(context.pipeline(
+          shaders::occluders(), sizeof(uint64_t),
+          {1, 1, 0, 0, context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU})),  // kMarksBySwap
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {

@@ -10,10 +10,19 @@ layout(local_size_x = 128) in;
 
 #include "common/raster.glsl"
 
-// Lowers hiz tile `tile` to `mark`. A compare-and-swap loop, not atomicMin: lavapipe (Mesa 22.3,
-// LLVM 15) leaves memory unchanged by a 32-bit atomicMin through a buffer reference.
+// True on CPU devices: lavapipe (Mesa 22.3, LLVM 15) leaves memory unchanged by a 32-bit atomicMin
+// through a buffer reference, so the marks go in by compare-and-swap there. GPUs take atomicMin,
+// which an H100 measured 1.13x faster for this pass in input order, and more where neighbouring
+// threads mark the same tiles (docs/performance.md). Id 4: raster.glsl has 0 and 1.
+layout(constant_id = 4) const bool kMarksBySwap = false;
+
+// Lowers hiz tile `tile` to `mark`, unless it is as low already.
 void lower_tile(Hiz hiz, uint tile, uint mark) {
   uint seen = hiz.v[tile];
+  if (!kMarksBySwap) {
+    if (mark < seen) atomicMin(hiz.v[tile], mark);
+    return;
+  }
   while (mark < seen) {
     uint was = atomicCompSwap(hiz.v[tile], seen, mark);
     if (was == seen) return;
