@@ -24,19 +24,25 @@ static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
+                   kHizCoarseGroup = 256;
 // Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each). The
 // list's entries (32 bytes each) are at most kMostSurvivors.
 constexpr uint64_t kSurvivorGroups = 4096, kMostSurvivors = uint64_t{1} << 25;
 
-// Occlusion culling's hiz tiles across and down an image (occluders.comp).
-std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request) {
-  const uint32_t side = glsl::kHizTileSide;
+// Occlusion culling's hiz tiles of `side` pixels across and down an image: the marks
+// (occluders.comp), then their coarse level (hiz_coarse.comp).
+std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request,
+                                        uint32_t side = glsl::kHizTileSide) {
   return {(request.width + side - 1) / side, (request.height + side - 1) / side};
+}
+uint64_t hiz_coarse_tiles(const FrameRequest& request) {
+  const auto [across, down] = hiz_tiles(request, glsl::kHizCoarseSide);
+  return uint64_t{across} * down;
 }
 uint64_t hiz_bytes(const FrameRequest& request) {
   const auto [across, down] = hiz_tiles(request);
-  return uint64_t{across} * down * sizeof(uint32_t);
+  return (uint64_t{across} * down + hiz_coarse_tiles(request)) * sizeof(uint32_t);
 }
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then 32 bytes a footprint.
@@ -75,7 +81,7 @@ bool use_deferred_shading(DeferredShading choice) { return choice != DeferredSha
 enum ChunkStamp : uint32_t {
   kBinsStart,
   kBinsEnd,
-  kOccludersStart,  // occlusion culling: the hiz marks of every particle
+  kOccludersStart,  // occlusion culling: the hiz marks of every particle, their coarse level
   kOccludersEnd,    // then pass 1, culled behind them
   kCullEnd,         // then on GPUs the survivor list's pass: its binning, if binned, then drawing
   kSurvivorBinsEnd,
@@ -105,6 +111,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       occluders_pass_(context.pipeline(
           shaders::occluders(), sizeof(uint64_t),
           {1, 1, 0, 0, context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU})),  // kMarksBySwap
+      hiz_coarse_pass_(context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t))),
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
@@ -285,7 +292,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, params, c, passes, timestamps);
+      record_small_pass(cb, request, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -293,11 +300,12 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   keys_written_barrier(cb, raster_stages);
 }
 
-// Pass 1 one thread per particle; with occlusion culling, first every particle's hiz marks, then
-// pass 1 culled behind them (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then
+// Pass 1 one thread per particle; with occlusion culling, first every particle's hiz marks and
+// their coarse level, then pass 1 culled behind them (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then
 // its survivors, binned or not, from a second slot).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                                          const PassChoice& passes, vk::Timestamps& timestamps) {
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
+                                          uint64_t params, size_t chunk, const PassChoice& passes,
+                                          vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
@@ -305,6 +313,11 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kOccludersStart));
     occluders_pass_.dispatch(cb, &params, grid.x, grid.y);
+    vk::compute_to_compute_barrier(cb);
+    const uint64_t coarse = hiz_coarse_tiles(request);
+    const vk::Grid coarse_grid =
+        vk::grid_for((coarse + kHizCoarseGroup - 1) / kHizCoarseGroup, max_groups);
+    hiz_coarse_pass_.dispatch(cb, &params, coarse_grid.x, coarse_grid.y);
     vk::compute_to_compute_barrier(cb);
     timestamps.write(cb, chunk_stamp(chunk, kOccludersEnd));
   }

@@ -92,8 +92,8 @@ class ComputeRasterizer {
     bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
-  void record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                         const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
+                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
@@ -115,7 +115,7 @@ class ComputeRasterizer {
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
-  const vk::ComputePipeline& occluders_pass_;
+  const vk::ComputePipeline &occluders_pass_, &hiz_coarse_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
@@ -130,7 +130,7 @@ class ComputeRasterizer {
   // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies, and the
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
-  vk::Buffer hiz_;        // occlusion culling: the hiz marks (occluders.comp)
+  vk::Buffer hiz_;        // occlusion culling: the hiz marks (occluders.comp), their coarse level
   vk::Buffer survivors_;  // and the survivor list
   // Its screen-binned order: each footprint's bin, the bins' tallies, a slot per footprint.
   vk::Buffer survivor_bin_of_, survivor_bins_, survivor_order_;

@@ -112,6 +112,14 @@ bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
   return box.x <= box.z && box.y <= box.w;
 }
 
+// The hiz's coarse level (hiz_coarse.comp): tiles across, and where it starts, after the marks.
+uint hiz_coarse_tiles_x() { return (pc.params.width + kHizCoarseSide - 1u) / kHizCoarseSide; }
+Hiz hiz_coarse() {
+  RasterParams p = pc.params;
+  uint64_t marks = uint64_t(p.hiz_tiles_x) * ((p.height + kHizTileSide - 1u) / kHizTileSide);
+  return Hiz(p.hiz + marks * 4ul);
+}
+
 // Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
 // pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches (occluders.comp:
 // at least the farthest key the tile will hold), so that it cannot win any pixel. Its nearest point
@@ -122,10 +130,23 @@ bool occluded(vec3 c, float r, ivec4 box) {
   RasterParams p = pc.params;
   float len = length(c), gap = len - r;
   if (!(gap >= 0.01 * len) || !finite(gap)) return false;
+  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
+  // First the coarse level: a box within 2 x 2 of its tiles takes 4 reads there instead of up
+  // to 9 of the marks, which bound the culling pass (an H100 measured it 1.9x as fast with one
+  // read). It culls no sphere the marks would not, since each of its values is the farthest of
+  // four marks; what it leaves, the marks themselves test.
+  uvec2 coarse_first = uvec2(box.xy) / kHizCoarseSide, coarse_last = uvec2(box.zw) / kHizCoarseSide;
+  if (all(lessThanEqual(coarse_last - coarse_first, uvec2(1u)))) {
+    Hiz coarse = hiz_coarse();
+    uint across = hiz_coarse_tiles_x(), top = coarse_first.y * across;
+    uint bottom = coarse_last.y * across;
+    uint farthest = max(max(coarse.v[top + coarse_first.x], coarse.v[top + coarse_last.x]),
+                        max(coarse.v[bottom + coarse_first.x], coarse.v[bottom + coarse_last.x]));
+    if (farthest < nearest) return true;
+  }
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
   uvec2 span = last - first;
   if ((span.x + 1u) * (span.y + 1u) > 25u) return false;
-  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
   Hiz hiz = Hiz(p.hiz);
   // Most boxes touch at most 3 x 3 tiles: their reads go out together (some of them of the same
   // tile), instead of one after another in the loop below.

@@ -51,7 +51,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
   uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
   uint occlusion_pass;       // kOcclusion*: whether pass 1 culls behind the hiz marks
-  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its least mark, or 0
+  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its least mark, or 0; then
+                             // the coarse level (hiz_coarse())
   uint hiz_tiles_x;          // hiz tiles across the image
   uint survivor_capacity;    // footprints `survivors` holds
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
@@ -77,6 +78,9 @@ const uint kRasterParamsBytes = 264u;
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;
+// Above the marks, hiz_coarse.comp keeps the farthest of each 2 x 2 of them: one read of it
+// stands for four of the marks (a kHizCoarseSide x kHizCoarseSide pixel tile).
+const uint kHizCoarseSide = 2u * kHizTileSide;
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
 // the host sums, so that millions of threads do not serialize on one address.
