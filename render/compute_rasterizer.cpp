@@ -301,8 +301,8 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 }
 
 // Pass 1 one thread per particle; with occlusion culling, first every particle's hiz marks and
-// their coarse level, then pass 1 culled behind them (rasterize_occluded.comp; on GPUs rasterize_occluded_list.comp, then
-// its survivors, binned or not, from a second slot).
+// their coarse level, then pass 1 culled behind them (rasterize_occluded.comp; on GPUs
+// rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
                                           uint64_t params, size_t chunk, const PassChoice& passes,
                                           vk::Timestamps& timestamps) {
