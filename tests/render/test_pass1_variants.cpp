@@ -124,6 +124,26 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingDropsWhatABigSphereHides) {
   }
 }
 
+// Images of fewer pixels than a hiz tile, or with a column or row of half tiles at each level:
+// the tiles past the edge hold no mark and hide nothing, and the image is as unculled.
+TEST_F(ComputeRasterizerTest, OcclusionCullingOnTinyAndOddImagesIsTheSame) {
+  auto [name, p, r] = variant_scene(40.0);  // spheres of pixels even in these images
+  for (auto [width, height] : {std::pair{1u, 1u}, {2u, 1u}, {1u, 3u}, {5u, 3u}, {7u, 6u}}) {
+    SCOPED_TRACE(testing::Message() << width << "x" << height);
+    FrameRequest small = full_request(p, width, height, View::Iso);
+    small.want_ids = small.want_depth = true;
+    const Frame culled =
+        ComputeRasterizer(context(), {.occlusion_culling = OcclusionCulling::On}).render(p, small);
+    EXPECT_TRUE(culled.occlusion_culled);
+    if (width * height >= 42u) {
+      EXPECT_GT(culled.counts.occluded, 0u);  // whole tiles inside: culling is tested too
+    }
+    expect_same_frame(culled,
+                      ComputeRasterizer(context(), {.occlusion_culling = OcclusionCulling::Off})
+                          .render(p, small));
+  }
+}
+
 // Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
 // for bit; in a scene this dense it drops many. It never applies to shared tiles.
 TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
