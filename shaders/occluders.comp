@@ -12,7 +12,7 @@ layout(local_size_x = 128) in;
 
 // True on CPU devices: lavapipe (Mesa 22.3, LLVM 15) leaves memory unchanged by a 32-bit atomicMin
 // through a buffer reference, so the marks go in by compare-and-swap there. GPUs take atomicMin,
-// which an H100 measured 1.13x faster for this pass in input order, and more where neighbouring
+// which an H100 measured 1.11x faster for this pass in input order, and more where neighbouring
 // threads mark the same tiles (docs/performance.md). Id 4: raster.glsl has 0 and 1.
 layout(constant_id = 4) const bool kMarksBySwap = false;
 
