@@ -157,9 +157,10 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
 
 // The measured `auto` rules (render/raster_options.hpp, docs/performance.md). Shared tiles run
 // only when asked for, in a binned frame, and occlusion culling never with them. Auto culling
-// needs kAutoOcclusionParticlesPerPixel particles a pixel, and on a GPU also a key image too
-// large for the cache, where the spheres it drops save scattered key traffic
-// (an H100 frame whose keys stay in cache took 1.6x as long culled). Auto bins give a large key
+// needs kAutoOcclusionCpuParticlesPerPixel particles a pixel on a CPU device; on a GPU
+// kAutoOcclusionParticlesPerPixel and a key image too large for the cache, where the spheres it
+// drops save scattered key traffic (an H100 frame whose keys stay in cache took 1.07x as long
+// culled). Auto bins give a large key
 // image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned):
 // its survivor list is binned instead, where it is listed and the keys are as large. Auto pixel
 // batches go to that frame too, whose scattered key reads miss the cache; where the keys stay
@@ -175,11 +176,11 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
                  shared_tiles_fit(request.width, request.height);
   const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   // occluded_pass_ exists only for the compute renderer, and not with --occlusion-culling off.
+  const double per_pixel = double(particle_count_) / (double(request.width) * request.height);
   if (occluded_pass_ && !choice.tiles)
     choice.culled = options_.occlusion_culling == OcclusionCulling::On ||
-                    (double(particle_count_) >=
-                         kAutoOcclusionParticlesPerPixel * request.width * request.height &&
-                     (cpu_device || large_keys));
+                    (cpu_device ? per_pixel >= kAutoOcclusionCpuParticlesPerPixel
+                                : per_pixel >= kAutoOcclusionParticlesPerPixel && large_keys);
   choice.binned =
       choice.tiles || options_.screen_bins == ScreenBins::On || (auto_bins && !choice.culled);
   // survivor_count_pass_ exists only where the list may be binned.

@@ -29,16 +29,17 @@ SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles aut
 enum class DeferredShading { Auto, On, Off };
 DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
 
-// Whether pass 1 draws a sample of the particles first and then skips, of the rest, every
-// sphere behind the keys the sample drew (occlusion culling, shaders/common/raster_params.glsl).
-// Never with shared tiles or the graphics renderer. Auto: on in frames of at least
-// kAutoOcclusionParticlesPerPixel particles a pixel, where it measured 1.15-1.3x faster on
-// lavapipe (workgroup survivors); on GPUs (the survivor list) only where the key image also
-// exceeds kAutoBinnedKeyBytes: 1.27x faster at 100M @4096² on an H100, but 1.6x slower at 6M
-// @1024², whose keys stay in cache (docs/performance.md).
+// Whether every particle first marks the tiles it covers and pass 1 then skips every sphere
+// behind those marks (occlusion culling, shaders/common/raster_params.glsl). Never with shared
+// tiles or the graphics renderer. Auto: on CPU devices (workgroup survivors) in frames of at least
+// kAutoOcclusionCpuParticlesPerPixel particles a pixel (lavapipe at 1024²: 1.3x faster at 0.14,
+// even at 0.05, 1.1x slower at 0.01); on GPUs (the survivor list) from
+// kAutoOcclusionParticlesPerPixel where the key image also exceeds kAutoBinnedKeyBytes (an H100
+// drew 100M @4096² in 4.5 ms culled, 12.8 unculled in an earlier call), since at 6M @1024²,
+// whose keys stay in cache, it is 1.07x slower (docs/performance.md).
 enum class OcclusionCulling { Auto, On, Off };
 OcclusionCulling parse_occlusion_culling(const std::string& text);  // `--occlusion-culling`
-constexpr double kAutoOcclusionParticlesPerPixel = 0.5;
+constexpr double kAutoOcclusionParticlesPerPixel = 0.5, kAutoOcclusionCpuParticlesPerPixel = 0.1;
 
 // How occlusion culling draws the spheres it keeps (raster_params.glsl): gathered per workgroup
 // (rasterize_occluded.comp) or listed for a pass of their own (rasterize_occluded_list.comp and

@@ -228,13 +228,18 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                           .render(p, r);
   EXPECT_FALSE(tiles.occlusion_culled);
   EXPECT_EQ(tiles.counts.occluded, 0u);
-  // Auto: on from kAutoOcclusionParticlesPerPixel particles a pixel, on a GPU only where the
-  // key image is too large for the cache (kAutoBinnedKeyBytes).
+  // Auto: on a CPU device from kAutoOcclusionCpuParticlesPerPixel particles a pixel, on a GPU
+  // from kAutoOcclusionParticlesPerPixel and only where the key image is too large for the
+  // cache (kAutoBinnedKeyBytes).
   ASSERT_GT(double(p.size()), kAutoOcclusionParticlesPerPixel * 173 * 131);
   const bool cpu_device = context().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   EXPECT_EQ(ComputeRasterizer(context()).render(p, r).occlusion_culled, cpu_device);
-  FrameRequest sparse = full_request(p, 400, 400, View::Iso);
+  FrameRequest thinner = full_request(p, 400, 400, View::Iso);  // 0.125 a pixel
+  ASSERT_GT(double(p.size()), kAutoOcclusionCpuParticlesPerPixel * 400 * 400);
   ASSERT_LT(double(p.size()), kAutoOcclusionParticlesPerPixel * 400 * 400);
+  EXPECT_EQ(ComputeRasterizer(context()).render(p, thinner).occlusion_culled, cpu_device);
+  FrameRequest sparse = full_request(p, 600, 600, View::Iso);
+  ASSERT_LT(double(p.size()), kAutoOcclusionCpuParticlesPerPixel * 600 * 600);
   EXPECT_FALSE(ComputeRasterizer(context()).render(p, sparse).occlusion_culled);
   EXPECT_THROW(parse_occlusion_culling("mostly"), UsageError);
   EXPECT_THROW(parse_occlusion_survivors("global"), UsageError);
