@@ -160,11 +160,11 @@ bool shared_tiles_fit(uint32_t width, uint32_t height) {
 // needs kAutoOcclusionCpuParticlesPerPixel particles a pixel on a CPU device; on a GPU
 // kAutoOcclusionParticlesPerPixel and a key image too large for the cache, where the spheres it
 // drops save scattered key traffic (an H100 frame whose keys stay in cache took 1.07x as long
-// culled). Auto bins give a large key
-// image locality, but not a culled frame, whose few survivors need none (1.23x faster unbinned):
-// its survivor list is binned instead, where it is listed and the keys are as large. Auto pixel
-// batches go to that frame too, whose scattered key reads miss the cache; where the keys stay
-// in cache or in bins, the batches' idle lanes and registers cost more than they hide.
+// culled). Auto bins give a large key image locality, but not a culled frame, whose few
+// survivors need none (1.23x faster unbinned): its survivor list is binned instead, where it is
+// listed and the keys are as large. Auto pixel batches go to that frame too, whose scattered key
+// reads miss the cache; where the keys stay in cache or in bins, the batches' idle lanes and
+// registers cost more than they hide.
 ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameRequest& request) const {
   PassChoice choice;
   if (graphics_pass_ || particle_count_ == 0) return choice;

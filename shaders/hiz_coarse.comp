@@ -15,7 +15,7 @@ void main() {
   uint across = hiz_coarse_tiles_x();
   uint down = (p.height + kHizCoarseSide - 1u) / kHizCoarseSide;
   if (tile >= across * down) return;
-  uvec2 marks = uvec2(p.hiz_tiles_x, (p.height + kHizTileSide - 1u) / kHizTileSide);
+  uvec2 marks = uvec2(p.hiz_tiles_x, hiz_tiles_y());
   uvec2 first = uvec2(tile % across, tile / across) * 2u;
   Hiz hiz = Hiz(p.hiz);
   uint farthest = 0u;

@@ -48,8 +48,7 @@ void main() {
   vec2 size = vec2(p.width, p.height);
   vec2 per_tan = size / (2.0 * vec2(p.tan_x, p.tan_y));
   float radius = 0.99 * r / len * min(per_tan.x, per_tan.y);
-  vec2 centre = vec2((c.x / (c.z * p.tan_x) + 1.0) * 0.5 * size.x - 0.5,
-                     (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * size.y - 0.5);
+  vec2 centre = image_point(c) - 0.5;  // in pixel-centre units
   if (!finite(centre.x) || !finite(centre.y)) return;
   // The tiles of whole pixels that the disk's box holds (clamped as floats: a centre far off
   // the image has no int); of a big disk only the 16 x 16 around its centre (32 x 32 pixels), so

@@ -112,12 +112,12 @@ bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
   return box.x <= box.z && box.y <= box.w;
 }
 
-// The hiz's coarse level (hiz_coarse.comp): tiles across, and where it starts, after the marks.
+// The hiz marks down the image; the coarse level's tiles across, and where it starts, after the
+// marks (hiz_coarse.comp).
+uint hiz_tiles_y() { return (pc.params.height + kHizTileSide - 1u) / kHizTileSide; }
 uint hiz_coarse_tiles_x() { return (pc.params.width + kHizCoarseSide - 1u) / kHizCoarseSide; }
 Hiz hiz_coarse() {
-  RasterParams p = pc.params;
-  uint64_t marks = uint64_t(p.hiz_tiles_x) * ((p.height + kHizTileSide - 1u) / kHizTileSide);
-  return Hiz(p.hiz + marks * 4ul);
+  return Hiz(pc.params.hiz + uint64_t(pc.params.hiz_tiles_x) * uint64_t(hiz_tiles_y()) * 4ul);
 }
 
 // Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
@@ -162,6 +162,14 @@ bool occluded(vec3 c, float r, ivec4 box) {
     for (uint tx = first.x; tx <= last.x; ++tx)
       if (hiz.v[ty * p.hiz_tiles_x + tx] >= nearest) return false;
   return true;
+}
+
+// Where camera-space point c (in front of the eye) projects, in image coordinates: pixel (i, j)
+// spans [i, i + 1) x [j, j + 1), the convention of pixel_ray.
+vec2 image_point(vec3 c) {
+  RasterParams p = pc.params;
+  return vec2((c.x / (c.z * p.tan_x) + 1.0) * 0.5 * float(p.width),
+              (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * float(p.height));
 }
 
 // The unit ray through the center of pixel (i, j), in camera space.
@@ -310,9 +318,9 @@ bool splat(vec3 c, float r, uint index, out bool drawn) {
   RasterParams p = pc.params;
   drawn = false;
   if (!splat_rule(c, r)) return false;
-  // The pixel that contains the projected center, in the image-plane convention of pixel_ray.
-  float x = (c.x / (c.z * p.tan_x) + 1.0) * 0.5 * float(p.width);
-  float y = (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * float(p.height);
+  // The pixel that contains the projected center.
+  vec2 at = image_point(c);
+  float x = at.x, y = at.y;
   if (!(x >= 0.0 && x < float(p.width) && y >= 0.0 && y < float(p.height))) return true;
   drawn = true;
   write_key(int(x), int(y), length(c), normalize(c), c, r, true, index);
