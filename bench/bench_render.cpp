@@ -5,7 +5,7 @@
 //                [--screen-bins auto|on|off] [--shared-tiles auto|on|off] [--screen-bins-x N]
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
-//                auto|workgroup|list|binned]
+//                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
+  uint32_t marked_runs_every = 0, cull_streams = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
@@ -83,6 +84,14 @@ int main(int argc, char** argv) {
                  "culled frames with keys over 32 MiB)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
+  app.add_option("--marked-runs-every", marked_runs_every,
+                 "Occlusion culling with a survivor list: the first pass marks one run of 8 "
+                 "particles in every N (0: the default)")
+      ->capture_default_str();
+  app.add_option("--cull-streams", cull_streams,
+                 "Occlusion culling with a survivor list: pass 1 reads from N places of the input "
+                 "at once (0: the default)")
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -111,6 +120,8 @@ int main(int argc, char** argv) {
     options.renderer = vki::parse_renderer(renderer);
     options.screen_bins = vki::parse_screen_bins(screen_bins);
     options.screen_bins_x = bins_x;
+    options.marked_runs_every = marked_runs_every;
+    options.cull_streams = cull_streams;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
@@ -160,6 +171,8 @@ int main(int argc, char** argv) {
         {"shared_tiles", tiles},
         {"deferred_shading", deferred},
         {"screen_bins_x", bins_x},
+        {"marked_runs_every", marked_runs_every},
+        {"cull_streams", cull_streams},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},

@@ -24,29 +24,21 @@ static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
-                   kHizCoarseGroup = 256;
-// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each). The
-// list's entries (32 bytes each) are at most kMostSurvivors.
-constexpr uint64_t kSurvivorGroups = 4096, kMostSurvivors = uint64_t{1} << 25;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
+// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
+constexpr uint64_t kSurvivorGroups = 4096;
 
-// Occlusion culling's hiz tiles of `side` pixels across and down an image: the marks
-// (occluders.comp), then their coarse level (hiz_coarse.comp).
-std::pair<uint32_t, uint32_t> hiz_tiles(const FrameRequest& request,
-                                        uint32_t side = glsl::kHizTileSide) {
-  return {(request.width + side - 1) / side, (request.height + side - 1) / side};
-}
-uint64_t hiz_coarse_tiles(const FrameRequest& request) {
-  const auto [across, down] = hiz_tiles(request, glsl::kHizCoarseSide);
-  return uint64_t{across} * down;
+// Occlusion culling's hiz blocks (common/hiz.glsl) across an image, and their bytes.
+uint32_t hiz_blocks_x(const FrameRequest& request) {
+  return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
 }
 uint64_t hiz_bytes(const FrameRequest& request) {
-  const auto [across, down] = hiz_tiles(request);
-  return (uint64_t{across} * down + hiz_coarse_tiles(request)) * sizeof(uint32_t);
+  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
+  return uint64_t{hiz_blocks_x(request)} * down * 4 * sizeof(uint32_t);
 }
 
-// The survivor list (survivor_list.glsl): a 16-byte header, then 32 bytes a footprint.
-uint64_t survivor_list_bytes(uint64_t capacity) { return 16 + capacity * 32; }
+// The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
+uint64_t survivor_list_bytes(uint64_t chunk) { return 16 + chunk * sizeof(uint32_t); }
 
 // The bins' tallies and cursors of a screen-bin sort (ScreenBins, raster.glsl).
 constexpr uint64_t kScreenBinsBytes = 2 * glsl::kScreenBins * sizeof(uint32_t);
@@ -81,9 +73,9 @@ bool use_deferred_shading(DeferredShading choice) { return choice != DeferredSha
 enum ChunkStamp : uint32_t {
   kBinsStart,
   kBinsEnd,
-  kOccludersStart,  // occlusion culling: the hiz marks of every particle, their coarse level
-  kOccludersEnd,    // then pass 1, culled behind them
-  kCullEnd,         // then on GPUs the survivor list's pass: its binning, if binned, then drawing
+  kMarksStart,  // occlusion culling: the hiz marks of every particle or a sample
+  kCullStart,   // then pass 1, culled behind them (and marking where it lists its survivors)
+  kCullEnd,     // then the survivor list's pass: its binning, if binned, testing and drawing
   kSurvivorBinsEnd,
   kSurvivorsEnd,
   kChunkStamps
@@ -108,10 +100,6 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       bin_count_pass_(context.pipeline(shaders::screen_bins_count(), sizeof(uint64_t))),
       bin_scan_pass_(context.pipeline(shaders::bin_scan(), sizeof(uint64_t))),
       bin_scatter_pass_(context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t))),
-      occluders_pass_(context.pipeline(
-          shaders::occluders(), sizeof(uint64_t),
-          {1, 1, 0, 0, context.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU})),  // kMarksBySwap
-      hiz_coarse_pass_(context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t))),
       counters_(context, sizeof(glsl::RasterCounters) * glsl::kCounterSlots,
                 vk::MemoryIntent::Readback),
       params_(context, sizeof(glsl::RasterParams), vk::MemoryIntent::Upload) {
@@ -119,8 +107,11 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
               UsageError,
               "--screen-bins-x: expected 1 to " << glsl::kMaxScreenBinsX << " bins across, got "
                                                 << options.screen_bins_x);
-  VKI_REQUIRE(options.survivor_capacity <= kMostSurvivors, UsageError,
-              "survivor capacity " << options.survivor_capacity << ": at most " << kMostSurvivors);
+  VKI_REQUIRE(
+      options.marked_runs_every <= kMostMarkedRunsEvery, UsageError,
+      "marked runs every " << options.marked_runs_every << ": at most " << kMostMarkedRunsEvery);
+  VKI_REQUIRE(options.cull_streams <= kMostCullStreams, UsageError,
+              "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
   const vk::DeviceInfo& info = context.info();
@@ -136,6 +127,13 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), pass1_constants());
+    if (list) {
+      marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
+      cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
+    }
+    std::vector<uint32_t> marks = pass1_constants();
+    marks.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5
+    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), marks);
     if (list)
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -147,6 +145,12 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
           &context.pipeline(shaders::screen_bins_scatter(), sizeof(uint64_t), survivors);
     }
   }
+}
+
+std::vector<uint32_t> ComputeRasterizer::pass1_constants(bool pixels_batched) const {
+  const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1,
+          cpu_device};
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -199,22 +203,12 @@ const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& p
   return context_.pipeline(pass.spirv(), sizeof(uint64_t), pass1_constants(true));
 }
 
-// Room for a third of a chunk's spheres (~11 bytes a particle), at most kMostSurvivors (1 GiB):
-// dense frames keep fewer (27% at 100M random @4096²), and those past the capacity are drawn in
-// place.
-uint32_t ComputeRasterizer::survivor_capacity(uint64_t chunk) const {
-  if (options_.survivor_capacity) return options_.survivor_capacity;
-  return static_cast<uint32_t>(std::min(chunk / 3 + 1, kMostSurvivors));
-}
-
 // Occlusion culling's own buffers where it may run (hiz tiles, the survivor list), for the
 // memory check of an upload of chunks of `chunk` particles.
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
-  const uint64_t capacity = survivor_capacity(chunk);
-  const uint64_t list = survivors_pass_ ? survivor_list_bytes(capacity) : 0;
-  const uint64_t order =
-      survivor_count_pass_ ? kScreenBinsBytes + 2 * capacity * sizeof(uint32_t) : 0;
+  const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
+  const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
   return hiz_bytes(request) + list + order;
 }
 
@@ -293,7 +287,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, request, params, c, passes, timestamps);
+      record_small_pass(cb, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -301,33 +295,37 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   keys_written_barrier(cb, raster_stages);
 }
 
-// Pass 1 one thread per particle; with occlusion culling, first every particle's hiz marks and
-// their coarse level, then pass 1 culled behind them (rasterize_occluded.comp; on GPUs
-// rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
-                                          uint64_t params, size_t chunk, const PassChoice& passes,
-                                          vk::Timestamps& timestamps) {
+// Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
+// them (rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot; or
+// rasterize_occluded.comp).
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
+                                          const PassChoice& passes, vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
-  const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
+  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
   if (occlusion) {
-    timestamps.write(cb, chunk_stamp(chunk, kOccludersStart));
-    occluders_pass_.dispatch(cb, &params, grid.x, grid.y);
+    timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
+    const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
+    const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
+    const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
+    occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
-    const uint64_t coarse = hiz_coarse_tiles(request);
-    const vk::Grid coarse_grid =
-        vk::grid_for((coarse + kHizCoarseGroup - 1) / kHizCoarseGroup, max_groups);
-    hiz_coarse_pass_.dispatch(cb, &params, coarse_grid.x, coarse_grid.y);
-    vk::compute_to_compute_barrier(cb);
-    timestamps.write(cb, chunk_stamp(chunk, kOccludersEnd));
+    timestamps.write(cb, chunk_stamp(chunk, kCullStart));
+    // As many workgroups as the list pass's streams hold (rasterize_occluded_list.comp; one
+    // stream where it has none).
+    const vk::Grid streamed =
+        vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
+    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
+    timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
+  } else {
+    const vk::Grid grid = vk::grid_for(groups, max_groups);
+    pass1(small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
   }
-  pass1(occlusion ? *occluded_pass_ : small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
-  if (occlusion) timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   if (occlusion && survivors_pass_) {
     vk::compute_to_compute_barrier(cb);
     const uint64_t survivor_params = params + chunks_.size() * sizeof(glsl::RasterParams);
-    const uint64_t capacity = survivor_capacity(largest_chunk_);
+    const uint64_t capacity = largest_chunk_;
     if (passes.survivors_binned) {
       record_screen_bins(cb, survivor_params, capacity, *survivor_count_pass_,
                          *survivor_scatter_pass_);
@@ -393,17 +391,17 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     }
   }
   if (occlusion) {
-    p.hiz_tiles_x = hiz_tiles(request).first;
+    p.hiz_blocks_x = hiz_blocks_x(request);
+    p.cull_streams = cull_streams_;
     vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (survivors_pass_) {
-      p.survivor_capacity = survivor_capacity(largest_chunk_);
-      vk::reserve(context_, survivors_, survivor_list_bytes(p.survivor_capacity),
+      vk::reserve(context_, survivors_, survivor_list_bytes(largest_chunk_),
                   vk::MemoryIntent::DeviceLocal);
       p.survivors = survivors_.address();
     }
     if (survivors_binned) {
-      const uint64_t slots_bytes = uint64_t{p.survivor_capacity} * sizeof(uint32_t);
+      const uint64_t slots_bytes = largest_chunk_ * sizeof(uint32_t);
       vk::reserve(context_, survivor_bin_of_, slots_bytes, vk::MemoryIntent::DeviceLocal);
       vk::reserve(context_, survivor_bins_, kScreenBinsBytes, vk::MemoryIntent::DeviceLocal);
       vk::reserve(context_, survivor_order_, slots_bytes, vk::MemoryIntent::DeviceLocal);
@@ -443,7 +441,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
       q.bin_of = p.survivor_bin_of;
       q.segments = 0;
-      q.bin_group_particles = bin_group_particles(q.survivor_capacity);
+      q.bin_group_particles = bin_group_particles(largest_chunk_);
       std::memcpy(slots + (chunks + c) * sizeof q, &q, sizeof q);
     }
   }
@@ -479,8 +477,8 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     };
     if (binned) frame.timings.binning_ms = over_chunks(kBinsStart, kBinsEnd);
     if (occlusion) {
-      frame.timings.occluders_ms = over_chunks(kOccludersStart, kOccludersEnd);
-      frame.timings.occlusion_cull_ms = over_chunks(kOccludersEnd, kCullEnd);
+      frame.timings.occluders_ms = over_chunks(kMarksStart, kCullStart);
+      frame.timings.occlusion_cull_ms = over_chunks(kCullStart, kCullEnd);
     }
     if (occlusion && survivors_pass_)
       frame.timings.occlusion_survivors_ms = over_chunks(kCullEnd, kSurvivorsEnd);

@@ -92,20 +92,18 @@ class ComputeRasterizer {
     bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
-  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
-                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
+                         const PassChoice& passes, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
                           const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
-  uint32_t survivor_capacity(uint64_t chunk) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
-  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own).
-  std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const {
-    return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1};
-  }
+  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap
+  // (common/hiz.glsl).
+  std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const;
   // One of pass 1's pipelines as a frame runs it: `pass` itself (each pixel in turn), or the
   // same shader batching pixels, created on first use.
   const vk::ComputePipeline& pass1(const vk::ComputePipeline& pass, const PassChoice& passes) const;
@@ -115,9 +113,11 @@ class ComputeRasterizer {
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
-  const vk::ComputePipeline &occluders_pass_, &hiz_coarse_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
-  const vk::ComputePipeline* occluded_pass_ = nullptr;   // where occlusion culling may run
+  const vk::ComputePipeline* occluders_pass_ = nullptr;  // where occlusion culling may run
+  const vk::ComputePipeline* occluded_pass_ = nullptr;
+  uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
+  uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
@@ -130,7 +130,7 @@ class ComputeRasterizer {
   // Screen-binned order: a slot per particle, each particle's bin, the bins' tallies, and the
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
-  vk::Buffer hiz_;        // occlusion culling: the hiz marks (occluders.comp), their coarse level
+  vk::Buffer hiz_;        // occlusion culling: the hiz marks (common/hiz.glsl)
   vk::Buffer survivors_;  // and the survivor list
   // Its screen-binned order: each footprint's bin, the bins' tallies, a slot per footprint.
   vk::Buffer survivor_bin_of_, survivor_bins_, survivor_order_;

@@ -38,8 +38,9 @@ struct FrameTimings {
   std::optional<double> render_ms;
   std::optional<double> binning_ms;  // the part of render_ms spent in the screen-bin sort
   std::optional<double> shading_ms;  // the part of render_ms spent in deferred shading
-  // With occlusion culling, the parts of render_ms in its hiz marks (every particle an
-  // occluder), in pass 1 culled behind them, and (GPUs) in drawing the survivor list.
+  // With occlusion culling, the parts of render_ms in its first hiz marks (of every particle, or
+  // of a sample where the survivors are listed), in pass 1 culled behind them, and in testing
+  // again and drawing the survivor list.
   std::optional<double> occluders_ms, occlusion_cull_ms, occlusion_survivors_ms;
   std::optional<double> survivor_binning_ms;  // of occlusion_survivors_ms, sorting the list
   std::optional<double> resolve_ms;

@@ -29,9 +29,9 @@ SharedTiles parse_shared_tiles(const std::string& text);  // `--shared-tiles aut
 enum class DeferredShading { Auto, On, Off };
 DeferredShading parse_deferred_shading(const std::string& text);  // `--deferred-shading`
 
-// Whether every particle first marks the tiles it covers and pass 1 then skips every sphere
-// behind those marks (occlusion culling, shaders/common/raster_params.glsl). Never with shared
-// tiles or the graphics renderer. Auto: on CPU devices (workgroup survivors) in frames of at least
+// Whether particles mark the tiles they cover and pass 1 skips every sphere behind the marks
+// (occlusion culling, shaders/common/raster_params.glsl). Never with shared tiles or the
+// graphics renderer. Auto: on CPU devices (workgroup survivors) in frames of at least
 // kAutoOcclusionCpuParticlesPerPixel particles a pixel (lavapipe at 1024²: 1.3x faster at 0.14,
 // even at 0.05, 1.1x slower at 0.01); on GPUs (the survivor list) from
 // kAutoOcclusionParticlesPerPixel where the key image also exceeds kAutoBinnedKeyBytes (an H100
@@ -83,8 +83,14 @@ struct RasterOptions {
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
-  uint32_t survivor_capacity = 0;    // occlusion culling's survivor list (at most 2^25); 0: a
-                                     // third of a chunk's particles
+  // Where occlusion culling lists its survivors, the marks of its first pass come from one run
+  // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
+  // cull_streams places of the input at once (rasterize_occluded_list.comp); 0: kMarkedRunsEvery,
+  // kCullStreams.
+  uint32_t marked_runs_every = 0;
+  uint32_t cull_streams = 0;
 };
+constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64;
+constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 16;
 
 }  // namespace vki

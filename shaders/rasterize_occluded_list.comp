@@ -1,27 +1,38 @@
 #version 460
-// Compute rasterizer, pass 1 with occlusion culling on GPUs, after the hiz marks
-// (raster_params.glsl): one thread per particle, in input or screen-binned order. The small
-// footprints left to draw are appended to the survivor list (one atomic a workgroup), which
-// rasterize_survivors.comp draws next with every lane busy; large ones go to pass 2 from here, as
-// do footprints past the list's capacity to drawing in place. Its counts reach the counters once a
-// workgroup (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
+// Compute rasterizer, pass 1 with occlusion culling on GPUs, after the first hiz marks
+// (raster_params.glsl): one thread per particle, in input or screen-binned order. The spheres it
+// keeps mark the hiz, and their small footprints are appended to the survivor list (one atomic a
+// workgroup), which rasterize_survivors.comp tests again and draws with every lane busy; large
+// ones go to pass 2 from here. It draws only splats: no footprint's pixel loop is in this
+// pipeline, whose registers would limit the workgroups that hide its reads' latency. Its counts
+// reach the counters once a workgroup (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
 
 #define VKI_GROUP_COUNTERS
+#define VKI_MARKS_KEPT
 #include "common/draw_particle.glsl"
 
 shared uint group_listed, group_first;
 
 void main() {
-  uint thread =
-      (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
+  RasterParams p = pc.params;
+  // Workgroups start in order of their ids: consecutive ids take their particles from
+  // cull_streams places spread over the input, each walked in order, so that in input sorted in
+  // space (cell order) the spheres drawn at one time are spread over the scene too, and
+  // each finds the marks of those before it in front (raster_params.glsl).
+  // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
+  // those past them have no particles.
+  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint stream_groups = ((p.count + 127u) / 128u + p.cull_streams - 1u) / p.cull_streams;
+  uint along = group / p.cull_streams;
+  uint thread = ((group % p.cull_streams) * stream_groups + along) * 128u + gl_LocalInvocationID.x;
   if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
   begin_group_counts();
   Footprint f;
-  bool draw = classify_particle(thread, thread < pc.params.count, f);
-  bool listed = draw && listable(f);
+  bool draw = classify_particle(thread, along < stream_groups && thread < p.count, f);
+  bool listed = draw && !f.large;
   // The workgroup's footprints take one run of slots: each subgroup its part of it (a shared
   // atomic), the workgroup the run (one atomic on the list's count).
   uvec4 ballot = subgroupBallot(listed);
@@ -29,13 +40,13 @@ void main() {
   if (subgroupElect() && appended > 0u) first = atomicAdd(group_listed, appended);
   barrier();
   if (gl_LocalInvocationID.x == 0u && group_listed > 0u)
-    group_first = atomicAdd(Survivors(pc.params.survivors).count, group_listed);
+    group_first = atomicAdd(Survivors(p.survivors).count, group_listed);
   barrier();
   uint slot = group_first + subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
-  if (listed && slot < pc.params.survivor_capacity) {
+  if (listed) {
     store_survivor(slot, f);
   } else if (draw) {
-    draw_footprint(f);
+    hand_to_large_pass(f);
   }
   flush_group_counts();
 }

@@ -1,17 +1,19 @@
 // Pass 1's work for one particle, shared by the one-thread-per-particle pass (rasterize_small.comp)
 // and the shared-tile pass (rasterize_tiles.comp): skips invalid particles, draws sub-pixel ones
 // as one-pixel splats in fast quality, culls those that cover no pixel center (and, with
-// occlusion culling, those behind the hiz marks: raster_params.glsl), draws footprints of
-// up to large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as
-// work items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over
-// hundreds of workgroups. If the item list is full the particle goes to the whole-particle list
-// instead (one workgroup for all its pixels). Called in uniform control flow (it counts per
-// subgroup); `slot` is the particle's place in pass 1's order.
+// occlusion culling, those behind the hiz marks: raster_params.glsl; where VKI_MARKS_KEPT is
+// defined, those it keeps mark the hiz), draws footprints of up to large_threshold pixels
+// itself, and hands bigger ones to pass 2 (rasterize_large.comp) as work items of kTilesPerItem
+// tiles each, so a footprint of a million pixels is spread over hundreds of workgroups. If the
+// item list is full the particle goes to the whole-particle list instead (one workgroup for all
+// its pixels). Called in uniform control flow (it counts per subgroup); `slot` is the
+// particle's place in pass 1's order.
 #ifndef VKI_DRAW_PARTICLE_GLSL
 #define VKI_DRAW_PARTICLE_GLSL
 
 #extension GL_KHR_shader_subgroup_ballot : require
 
+#include "hiz.glsl"
 #include "survivor_list.glsl"
 
 // Pixels of a footprint a thread tests, and whose keys it reads, before it updates the first
@@ -100,30 +102,39 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   }
 #endif
   f = Footprint(index, sphere.w, c, box, large);
-  return drawn && !splat_done && !hidden;
+  bool kept = drawn && !splat_done && !hidden;
+#ifdef VKI_MARKS_KEPT
+  if (kept && p.occlusion_pass == kOcclusionCulled) mark_occluder(c, sphere.w);
+#endif
+  return kept;
+}
+
+// Hands large footprint `f` to pass 2.
+void hand_to_large_pass(Footprint f) {
+  RasterParams p = pc.params;
+  uvec2 tiles = footprint_tiles(f.box);
+  uint items = (tiles.x * tiles.y + kTilesPerItem - 1u) / kTilesPerItem;
+  LargeTiles work = LargeTiles(p.large_tiles);
+  uint first = atomicAdd(work.count, items);
+  if (first + items <= p.large_tile_capacity && first + items >= first) {
+    for (uint k = 0u; k < items; ++k) work.item[first + k] = uvec2(f.index, k * kTilesPerItem);
+  } else {
+    // Only the footprint whose items straddle the capacity has slots to empty: unwritten,
+    // they would hold what an earlier frame left there.
+    for (uint k = first; k < p.large_tile_capacity; ++k) work.item[k] = uvec2(kNoLargeItem, 0u);
+    LargeList list = LargeList(p.large_list);
+    list.index[atomicAdd(list.count, 1u)] = f.index;
+  }
 }
 
 // Draws a footprint classify_particle left: a large one handed to pass 2, a small one here.
 void draw_footprint(Footprint f) {
-  RasterParams p = pc.params;
-  uint index = f.index;
-  ivec4 box = f.box;
   if (f.large) {
-    uvec2 tiles = footprint_tiles(box);
-    uint items = (tiles.x * tiles.y + kTilesPerItem - 1u) / kTilesPerItem;
-    LargeTiles work = LargeTiles(p.large_tiles);
-    uint first = atomicAdd(work.count, items);
-    if (first + items <= p.large_tile_capacity && first + items >= first) {
-      for (uint k = 0u; k < items; ++k) work.item[first + k] = uvec2(index, k * kTilesPerItem);
-    } else {
-      // Only the footprint whose items straddle the capacity has slots to empty: unwritten,
-      // they would hold what an earlier frame left there.
-      for (uint k = first; k < p.large_tile_capacity; ++k) work.item[k] = uvec2(kNoLargeItem, 0u);
-      LargeList list = LargeList(p.large_list);
-      list.index[atomicAdd(list.count, 1u)] = index;
-    }
+    hand_to_large_pass(f);
     return;
   }
+  uint index = f.index;
+  ivec4 box = f.box;
   // One loop over the box's pixels, not rows then columns: lanes that run together (a
   // subgroup, or a CPU device's SIMD vector) then wait for the largest area among them, not for
   // the tallest box times the widest.

@@ -20,7 +20,6 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BinOf { uint v[]; };
-layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Hiz { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
   uint count[kScreenBins];   // particles per bin
   uint cursor[kScreenBins];  // next free slot of each bin in Order (from bin_scan.comp)
@@ -110,58 +109,6 @@ bool sphere_footprint(vec4 sphere, out vec3 c, out ivec4 box) {
   y1 = clamp(floor(y1), -1.0, size.y - 1.0);
   box = ivec4(int(x0), int(y0), int(x1), int(y1));
   return box.x <= box.z && box.y <= box.w;
-}
-
-// The hiz marks down the image; the coarse level's tiles across, and where it starts, after the
-// marks (hiz_coarse.comp).
-uint hiz_tiles_y() { return (pc.params.height + kHizTileSide - 1u) / kHizTileSide; }
-uint hiz_coarse_tiles_x() { return (pc.params.width + kHizCoarseSide - 1u) / kHizCoarseSide; }
-Hiz hiz_coarse() {
-  return Hiz(pc.params.hiz + uint64_t(pc.params.hiz_tiles_x) * uint64_t(hiz_tiles_y()) * 4ul);
-}
-
-// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
-// pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches (occluders.comp:
-// at least the farthest key the tile will hold), so that it cannot win any pixel. Its nearest point
-// is |c| - r away; every entry distance ray_sphere_entry computes is at least that, less rounding
-// of a few ulps, and the margin below is far wider. Spheres the eye is within 1% of their distance
-// from (where |c| - r would lose its precision) and boxes over many tiles are drawn as they are.
-bool occluded(vec3 c, float r, ivec4 box) {
-  RasterParams p = pc.params;
-  float len = length(c), gap = len - r;
-  if (!(gap >= 0.01 * len) || !finite(gap)) return false;
-  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
-  // First the coarse level: a box within 2 x 2 of its tiles takes 4 reads there instead of up
-  // to 9 of the marks, whose number bounds the culling pass (on an H100 it ran 1.9x as fast with
-  // one read a sphere, and 1.26x with this level first). It culls no sphere the marks would not,
-  // since each of its values is the farthest of four marks; what it leaves, the marks test.
-  uvec2 coarse_first = uvec2(box.xy) / kHizCoarseSide, coarse_last = uvec2(box.zw) / kHizCoarseSide;
-  if (all(lessThanEqual(coarse_last - coarse_first, uvec2(1u)))) {
-    Hiz coarse = hiz_coarse();
-    uint across = hiz_coarse_tiles_x(), top = coarse_first.y * across;
-    uint bottom = coarse_last.y * across;
-    uint farthest = max(max(coarse.v[top + coarse_first.x], coarse.v[top + coarse_last.x]),
-                        max(coarse.v[bottom + coarse_first.x], coarse.v[bottom + coarse_last.x]));
-    if (farthest < nearest) return true;
-  }
-  uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
-  uvec2 span = last - first;
-  if ((span.x + 1u) * (span.y + 1u) > 25u) return false;
-  Hiz hiz = Hiz(p.hiz);
-  // Most boxes touch at most 3 x 3 tiles: their reads go out together (some of them of the same
-  // tile), instead of one after another in the loop below.
-  if (span.x <= 2u && span.y <= 2u) {
-    uint farthest = 0u;
-    for (uint k = 0u; k < 9u; ++k) {
-      uvec2 tile = first + min(uvec2(k % 3u, k / 3u), span);
-      farthest = max(farthest, hiz.v[tile.y * p.hiz_tiles_x + tile.x]);
-    }
-    return farthest < nearest;
-  }
-  for (uint ty = first.y; ty <= last.y; ++ty)
-    for (uint tx = first.x; tx <= last.x; ++tx)
-      if (hiz.v[ty * p.hiz_tiles_x + tx] >= nearest) return false;
-  return true;
 }
 
 // Where camera-space point c (in front of the eye) projects, in image coordinates: pixel (i, j)

@@ -51,36 +51,36 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
   uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
   uint occlusion_pass;       // kOcclusion*: whether pass 1 culls behind the hiz marks
-  uint64_t hiz;              // uint per kHizTileSide^2 pixel tile: its least mark, or 0; then
-                             // the coarse level (hiz_coarse())
-  uint hiz_tiles_x;          // hiz tiles across the image
-  uint survivor_capacity;    // footprints `survivors` holds
+  uint64_t hiz;              // uvec4 per hiz block (common/hiz.glsl): its tiles' least
+                             // marks, or 0
+  uint hiz_blocks_x;         // hiz blocks across the image
+  uint cull_streams;         // places pass 1 with a survivor list reads from at once, >= 1
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
 };
 const uint kRasterParamsBytes = 264u;
 
-// Occlusion culling (occluders.comp, rasterize_occluded.comp): a first pass has every particle
-// mark the kHizTileSide x kHizTileSide pixel tiles (the hiz) that its silhouette covers with an
-// upper bound of its depth there, keeping each tile's least mark: the farthest the tile's keys can
-// be once the frame is drawn. Pass 1 then drops every sphere whose nearest point lies beyond the
-// marks of all the tiles its box touches: keys only decrease, so such a sphere cannot win a pixel
-// (the image is the same bit for bit). Marks from every particle cull far more than the keys of
-// a drawn sample did (docs/performance.md), and cost no pixel tests. The spheres left to draw
-// (survivors) are drawn in one of two ways, so that dropped ones do not leave lanes idle beside
-// drawing ones. On a CPU device rasterize_occluded.comp gathers each workgroup's survivors in
-// shared memory and its first threads draw them (a global list measured 1.5x slower there when
-// each survivor was read and projected twice). On a GPU that idles most of each workgroup's
-// subgroups, and too few are left to hide the key reads' latency, so
-// rasterize_occluded_list.comp appends the survivors' footprints to a list that
-// rasterize_survivors.comp then draws with every subgroup full; where the key image exceeds the
-// cache, after the binning passes sorted the list into screen bins (common/screen_bins.glsl).
+// Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
+// (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile
+// keeping its least mark: the farthest its keys can be once the frame is drawn. Pass 1 drops
+// every sphere whose nearest point lies beyond the marks of all the tiles its box touches: keys
+// only decrease, so it cannot win a pixel (the image is the same bit for bit), and its own marks
+// would have lowered none, lying beyond those that dropped it. Marks cull far more than the keys
+// of a drawn sample did, and cost no pixel tests (docs/performance.md). The spheres it keeps
+// (the survivors) are drawn in one of two ways, so that dropped ones do not leave lanes idle
+// beside drawing ones. On a CPU device occluders.comp first marks every particle, and
+// rasterize_occluded.comp gathers each workgroup's survivors in shared memory for its first
+// threads to draw. On a GPU, whose idle subgroups would leave too few to hide the key reads'
+// latency, occluders.comp marks a sample, rasterize_occluded_list.comp marks each sphere it
+// keeps and lists it, and rasterize_survivors.comp tests the list again, now against every mark
+// of the chunk, and draws it with every subgroup full; where the key image exceeds the cache,
+// after the binning passes sorted the list into screen bins (common/screen_bins.glsl). Marking
+// as pass 1 goes reads the spheres once where marking every particle first read them twice.
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;
-// Above the marks, hiz_coarse.comp keeps the farthest of each 2 x 2 of them: one read of it
-// stands for four of the marks (a kHizCoarseSide x kHizCoarseSide pixel tile).
-const uint kHizCoarseSide = 2u * kHizTileSide;
+const uint kHizBlockSide = 2u * kHizTileSide;  // 2 x 2 tiles, one uvec4
+const uint kMarkedRun = 8u;  // consecutive particles occluders.comp marks: 128 bytes of spheres
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that
 // the host sums, so that millions of threads do not serialize on one address.

@@ -10,9 +10,9 @@
 // memory first, so global atomics are one per bin per workgroup rather than one per particle:
 // the host gives the workgroups more particles when there are many (and bins to match).
 //
-// The same passes also sort occlusion culling's survivor list (kBinSurvivors): its footprints
+// The same passes also sort occlusion culling's survivor list (kBinSurvivors): its spheres
 // are binned by their boxes (footprint_bin, stored in BinOf as they were listed) instead of
-// particles by their centres, and the order they write holds list slots, which
+// by their centres, and the order they write holds list slots, which
 // rasterize_survivors.comp then draws bin by bin.
 #ifndef VKI_SCREEN_BINS_GLSL
 #define VKI_SCREEN_BINS_GLSL
@@ -47,7 +47,7 @@ uint screen_bin(uint index) {
 // The items to bin: the particles, or the footprints the survivor list holds.
 uint binned_items() {
   RasterParams p = pc.params;
-  return kBinSurvivors ? min(Survivors(p.survivors).count, p.survivor_capacity) : p.count;
+  return kBinSurvivors ? Survivors(p.survivors).count : p.count;
 }
 
 // The bin of item `item`. Particles: the count pass projects them and stores their bins in

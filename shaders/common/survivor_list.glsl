@@ -1,5 +1,5 @@
 // A footprint: a sphere that passed pass 1's tests (common/draw_particle.glsl), and occlusion
-// culling's survivor list of them on GPUs (raster_params.glsl).
+// culling's survivor list of them (raster_params.glsl).
 #ifndef VKI_SURVIVOR_LIST_GLSL
 #define VKI_SURVIVOR_LIST_GLSL
 
@@ -14,19 +14,16 @@ struct Footprint {
   bool large;
 };
 
-// The survivor list: small footprints left to draw, two uvec4 each, appended by
-// rasterize_occluded_list.comp and drawn by rasterize_survivors.comp (in screen-binned order
-// where the key image is larger than the cache: common/screen_bins.glsl).
+// The survivor list: the spheres pass 1 kept with small footprints, by index, appended by
+// rasterize_occluded_list.comp, with room for every sphere of a chunk, and tested again and drawn
+// by rasterize_survivors.comp (in screen-binned order where the key image is larger than the
+// cache: common/screen_bins.glsl). An index is 4 bytes where the footprint took 32: the few
+// footprints drawn are projected again instead.
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
-  uint count;  // footprints appended; those from survivor_capacity on were drawn in place
+  uint count;
   uint pad[3];
-  uvec4 item[];
+  uint index[];
 };
-
-// Whether a footprint fits the list's record: small, with a box of 16-bit extents.
-bool listable(Footprint f) {
-  return !f.large && f.box.z - f.box.x < 65536 && f.box.w - f.box.y < 65536;
-}
 
 // The screen bin of a footprint: where its box's centre lies. Integer maths, the same in every
 // pipeline.
@@ -38,22 +35,22 @@ uint footprint_bin(ivec4 box) {
 }
 
 // Lists footprint `f` at `slot`, and its screen bin where the list is to be binned: the binning
-// passes then read 4 bytes a footprint instead of its 32.
+// passes then read 4 bytes a footprint, not its sphere.
 void store_survivor(uint slot, Footprint f) {
   RasterParams p = pc.params;
   if (p.survivor_bin_of != 0ul) BinOf(p.survivor_bin_of).v[slot] = footprint_bin(f.box);
-  Survivors list = Survivors(p.survivors);
-  list.item[2u * slot] = uvec4(f.index, floatBitsToUint(f.radius), floatBitsToUint(f.c.xy));
-  list.item[2u * slot + 1u] = uvec4(floatBitsToUint(f.c.z), uvec2(f.box.xy),
-                                    uint(f.box.z - f.box.x) | uint(f.box.w - f.box.y) << 16);
+  Survivors(p.survivors).index[slot] = f.index;
 }
 
+// The footprint listed at `slot`, projected again as pass 1 did (the same maths, so the same box).
 Footprint load_survivor(uint slot) {
-  Survivors list = Survivors(pc.params.survivors);
-  uvec4 a = list.item[2u * slot], b = list.item[2u * slot + 1u];
-  ivec2 first = ivec2(b.yz), extent = ivec2(b.w & 0xffffu, b.w >> 16);
-  vec3 c = vec3(uintBitsToFloat(a.zw), uintBitsToFloat(b.x));
-  return Footprint(a.x, uintBitsToFloat(a.y), c, ivec4(first, first + extent), false);
+  RasterParams p = pc.params;
+  uint index = Survivors(p.survivors).index[slot];
+  vec4 sphere = Spheres(p.spheres).s[index];
+  vec3 c;
+  ivec4 box;
+  sphere_footprint(sphere, c, box);
+  return Footprint(index, sphere.w, c, box, false);
 }
 
 #endif

@@ -97,7 +97,7 @@ TEST_F(ComputeRasterizerTest, BatchedPixelsGiveTheSameImage) {
   EXPECT_THROW(parse_pixel_batch("four"), UsageError);
 }
 
-// Every particle is an occluder (occluders.comp): the small spheres right behind a big one are
+// Every particle is an occluder (common/hiz.glsl): the small spheres right behind a big one are
 // all culled, those in front of it and the big one itself none, and the image is as unculled.
 TEST_F(ComputeRasterizerTest, OcclusionCullingDropsWhatABigSphereHides) {
   Particles p;
@@ -154,24 +154,27 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
       {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
       {.screen_bins = ScreenBins::Off, .early_depth_test = false},
-      // The survivor list of GPUs, also with too little room (the rest drawn in place).
+      // The survivor list of GPUs; its first marks from every particle, from almost none, and
+      // pass 1 in input order or from streams that do not divide its workgroups.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::List},
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::List,
        .chunk_particles = 3000},
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::List,
-       .survivor_capacity = 100},
-      // The list sorted into screen bins: alone, beside the particles' own binned order in
-      // chunks, in bins that do not divide the image, and too small.
+       .marked_runs_every = 1,
+       .cull_streams = 1},
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .marked_runs_every = 1000,
+       .cull_streams = 7},
+      // The list sorted into screen bins: alone, and beside the particles' own binned order in
+      // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::Binned,
        .screen_bins_x = 7,
        .chunk_particles = 3000},
-      {.screen_bins = ScreenBins::Off,
-       .occlusion_survivors = OcclusionSurvivors::Binned,
-       .survivor_capacity = 100},
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Workgroup}};
   for (Quality quality : {Quality::Exact, Quality::Fast}) {
     r.quality = quality;
@@ -194,18 +197,18 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
         EXPECT_GT(culled.counts.occluded, p.size() / 4);
       }
       EXPECT_LT(culled.counts.occluded, culled.counts.in_view());
-      // In one chunk the hiz marks, and so what is culled behind them, are the same in any
-      // order and however the survivors are drawn and counted (per subgroup, or per workgroup
-      // for the list).
+      // In one chunk what is culled is the same in any order, from any first marks, and
+      // however the survivors are drawn and counted (per subgroup, or per workgroup for the
+      // list): behind every mark of the chunk, tested after the marks of all (workgroup) or in
+      // pass 1 and in the list's test again.
       if (on.chunk_particles == 0) {
         if (!unbinned_occluded) unbinned_occluded = culled.counts.occluded;
         EXPECT_EQ(culled.counts.occluded, *unbinned_occluded);
       }
     }
   }
-  // Chunks colored by ID and shaded in pass 1, with a list larger than any chunk's survivors:
-  // a chunk drawing another's survivors (a list or bins not emptied between chunks) changes
-  // colours.
+  // Chunks colored by ID and shaded in pass 1: a chunk drawing another's survivors (a list or
+  // bins not emptied between chunks) changes colours.
   for (OcclusionSurvivors survivors : {OcclusionSurvivors::List, OcclusionSurvivors::Binned}) {
     FrameRequest by_id = r;
     by_id.quality = Quality::Exact;
@@ -214,14 +217,15 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                         .deferred_shading = DeferredShading::Off,
                         .occlusion_culling = OcclusionCulling::On,
                         .occlusion_survivors = survivors,
-                        .chunk_particles = 3000,
-                        .survivor_capacity = 3000};
+                        .chunk_particles = 3000};
     RasterOptions off = on;
     off.occlusion_culling = OcclusionCulling::Off;
     expect_same_frame(ComputeRasterizer(context(), on).render(p, by_id),
                       ComputeRasterizer(context(), off).render(p, by_id));
   }
-  EXPECT_THROW(ComputeRasterizer(context(), {.survivor_capacity = (1u << 25) + 1}), UsageError);
+  EXPECT_THROW(ComputeRasterizer(context(), {.marked_runs_every = kMostMarkedRunsEvery + 1}),
+               UsageError);
+  EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
@@ -245,6 +249,27 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(parse_occlusion_survivors("global"), UsageError);
   EXPECT_EQ(parse_occlusion_survivors("list"), OcclusionSurvivors::List);
   EXPECT_EQ(parse_occlusion_survivors("binned"), OcclusionSurvivors::Binned);
+}
+
+// Pass 1 with a survivor list reads from cull_streams places of the input at once. Past the
+// device's workgroups in one dimension the grid is split over two and may hold more workgroups
+// than the streams (here one more for 7 streams): those must read nothing, so that every
+// particle is tested, counted and drawn once.
+TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
+  const uint64_t groups = uint64_t{context().info().max_compute_work_group_count[0]} + 1000;
+  Particles p = random_particles(groups * 128, 5);
+  for (Sphere& s : p.spheres) s.radius = 0.04;  // ~2 pixels: most hidden
+  const FrameRequest r = full_request(p, 40, 30, View::Iso);
+  RasterOptions options = {.occlusion_culling = OcclusionCulling::On,
+                           .occlusion_survivors = OcclusionSurvivors::List,
+                           .cull_streams = 1};
+  const Frame in_order = ComputeRasterizer(context(), options).render(p, r);
+  EXPECT_GT(in_order.counts.occluded, p.size() / 4);
+  options.cull_streams = 7;
+  const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
+  expect_same_frame(streamed, in_order);
+  EXPECT_EQ(streamed.counts.culled, in_order.counts.culled);
+  EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
 }
 
 }  // namespace

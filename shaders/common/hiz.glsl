@@ -1,0 +1,118 @@
+// Occlusion culling's hiz (raster_params.glsl): the least mark of every kHizTileSide x
+// kHizTileSide pixel tile, a bound on the farthest key the tile holds once the frame is drawn.
+// 2 x 2 tiles share one uvec4 (a block, kHizBlockSide pixels square), the blocks row-major: a
+// sphere's test reads the blocks its box touches, one 16-byte load each, mostly four. Loads, not
+// bytes, bound the test (docs/performance.md): row-major tiles took as many loads for a quarter
+// of the marks.
+#ifndef VKI_HIZ_GLSL
+#define VKI_HIZ_GLSL
+
+#include "raster.glsl"
+
+layout(buffer_reference, scalar, buffer_reference_align = 16) buffer HizBlocks { uvec4 b[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HizMarks { uint v[]; };
+
+// True on CPU devices: lavapipe (Mesa 22.3, LLVM 15) leaves memory unchanged by a 32-bit atomicMin
+// through a buffer reference, so the marks go in by compare-and-swap there. GPUs take atomicMin,
+// which an H100 measured 1.11x faster for the marks in input order, and more where neighbouring
+// threads mark the same tiles (docs/performance.md). Id 4: the pass-1 constants hold 0 to 3.
+layout(constant_id = 4) const bool kMarksBySwap = false;
+
+// The word of tile `tile` in the hiz: its block's, then x fastest within the block.
+uint hiz_word(uvec2 tile) {
+  uvec2 block = tile >> 1u;
+  return (block.y * pc.params.hiz_blocks_x + block.x) * 4u + (tile.y & 1u) * 2u + (tile.x & 1u);
+}
+
+// Lowers hiz tile `tile` to `mark`, unless it is as low already.
+void lower_tile(uvec2 tile, uint mark) {
+  HizMarks hiz = HizMarks(pc.params.hiz);
+  uint word = hiz_word(tile), seen = hiz.v[word];
+  if (!kMarksBySwap) {
+    if (mark < seen) atomicMin(hiz.v[word], mark);
+    return;
+  }
+  while (mark < seen) {
+    uint was = atomicCompSwap(hiz.v[word], seen, mark);
+    if (was == seen) return;
+    seen = was;
+  }
+}
+
+// The farthest mark of block `block` among its tiles in [first, last], the tiles of a box the
+// block overlaps (so its tile column 0 is never past `last`, nor column 1 before `first`).
+uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
+  uvec4 marks = HizBlocks(pc.params.hiz).b[block.y * pc.params.hiz_blocks_x + block.x];
+  uvec2 tile = block * 2u;
+  bvec2 col = bvec2(tile.x >= first.x, tile.x + 1u <= last.x);
+  bvec2 row = bvec2(tile.y >= first.y, tile.y + 1u <= last.y);
+  bvec4 in_box = bvec4(col.x && row.x, col.y && row.x, col.x && row.y, col.y && row.y);
+  uvec4 kept = mix(uvec4(0u), marks, in_box);
+  return max(max(kept.x, kept.y), max(kept.z, kept.w));
+}
+
+// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
+// pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
+// cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
+// computes is at least that, less rounding of a few ulps, and the margin below is far wider.
+// Spheres the eye is within 1% of their distance from (where |c| - r would lose its precision)
+// and boxes over more than 3 x 3 blocks are drawn as they are.
+bool occluded(vec3 c, float r, ivec4 box) {
+  float len = length(c), gap = len - r;
+  if (!(gap >= 0.01 * len) || !finite(gap)) return false;
+  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
+  uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
+  uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
+  if (any(greaterThan(span, uvec2(2u)))) return false;
+  // Most boxes lie within 2 x 2 blocks: their four loads go out together.
+  if (all(lessThanEqual(span, uvec2(1u)))) {
+    uint farthest =
+        max(max(farthest_mark(top_left, first, last),
+                farthest_mark(uvec2(bottom_right.x, top_left.y), first, last)),
+            max(farthest_mark(uvec2(top_left.x, bottom_right.y), first, last),
+                farthest_mark(bottom_right, first, last)));
+    return farthest < nearest;
+  }
+  for (uint k = 0u; k < 9u; ++k)
+    if (farthest_mark(top_left + min(uvec2(k % 3u, k / 3u), span), first, last) >= nearest)
+      return false;
+  return true;
+}
+
+// Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
+// splat) surely covers with |c|: each tile whose pixel centres all lie in a disk its silhouette
+// contains, so that the ray through any of them enters it no farther than that.
+void mark_occluder(vec3 c, float r) {
+  RasterParams p = pc.params;
+  float len = length(c);
+  // In front of the eye and not near it, as occluded() asks.
+  if (!(len - r >= 0.01 * len) || !finite(len) || c.z <= r) return;
+  // An image-plane point (tan units) within s of the centre's projection sees the centre within
+  // asin(s) of the ray to it, so the disk of radius 0.99 r / |c| lies inside the silhouette: its
+  // rays pass within 0.99 r of the centre. The 1% is far wider than the rounding of the
+  // renderer's hit test (ray_sphere_entry) or of the disk's pixel coordinates here.
+  vec2 size = vec2(p.width, p.height);
+  vec2 per_tan = size / (2.0 * vec2(p.tan_x, p.tan_y));
+  float radius = 0.99 * r / len * min(per_tan.x, per_tan.y);
+  vec2 centre = image_point(c) - 0.5;  // in pixel-centre units
+  if (!finite(centre.x) || !finite(centre.y)) return;
+  // The tiles of whole pixels that the disk's box holds (clamped as floats: a centre far off
+  // the image has no int); of a big disk only the 16 x 16 around its centre (32 x 32 pixels), so
+  // that one thread's loop stays short.
+  const float side = float(kHizTileSide);
+  vec2 whole = floor(size / side) - 1.0;  // the last tile of whole pixels
+  vec2 mid = floor(clamp(centre / side, vec2(-16.0), whole + 16.0));
+  ivec2 first = ivec2(min(max(ceil((centre - radius) / side), max(mid - 7.0, 0.0)), whole + 1.0));
+  ivec2 last = ivec2(
+      max(min(floor((centre + radius - (side - 1.0)) / side), min(mid + 8.0, whole)), vec2(-1.0)));
+  uint mark = floatBitsToUint(len * (1.0 + 1.0e-4));
+  for (int ty = first.y; ty <= last.y; ++ty) {
+    for (int tx = first.x; tx <= last.x; ++tx) {
+      vec2 near = vec2(tx, ty) * side, far = near + (side - 1.0);
+      vec2 d = max(abs(near - centre), abs(far - centre));
+      if (dot(d, d) <= radius * radius) lower_tile(uvec2(tx, ty), mark);
+    }
+  }
+}
+
+#endif
