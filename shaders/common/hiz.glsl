@@ -66,11 +66,10 @@ bool occluded(vec3 c, float r, ivec4 box) {
   if (any(greaterThan(span, uvec2(2u)))) return false;
   // Most boxes lie within 2 x 2 blocks: their four loads go out together.
   if (all(lessThanEqual(span, uvec2(1u)))) {
-    uint farthest =
-        max(max(farthest_mark(top_left, first, last),
-                farthest_mark(uvec2(bottom_right.x, top_left.y), first, last)),
-            max(farthest_mark(uvec2(top_left.x, bottom_right.y), first, last),
-                farthest_mark(bottom_right, first, last)));
+    uint farthest = max(max(farthest_mark(top_left, first, last),
+                            farthest_mark(uvec2(bottom_right.x, top_left.y), first, last)),
+                        max(farthest_mark(uvec2(top_left.x, bottom_right.y), first, last),
+                            farthest_mark(bottom_right, first, last)));
     return farthest < nearest;
   }
   for (uint k = 0u; k < 9u; ++k)
