@@ -39,6 +39,14 @@ void lower_tile(uvec2 tile, uint mark) {
   }
 }
 
+// Whether the hiz may hold a sphere whose centre is `len` from the eye (radius r): not one the
+// eye is within 1% of its distance from, where |c| - r would lose its precision. Both the test
+// and the marks ask it.
+bool hiz_holds(float len, float r) {
+  float gap = len - r;
+  return gap >= 0.01 * len && finite(gap);
+}
+
 // The farthest mark of block `block` among its tiles in [first, last], the tiles of a box the
 // block overlaps (so its tile column 0 is never past `last`, nor column 1 before `first`).
 uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
@@ -55,12 +63,12 @@ uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
 // pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
 // cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
 // computes is at least that, less rounding of a few ulps, and the margin below is far wider.
-// Spheres the eye is within 1% of their distance from (where |c| - r would lose its precision)
-// and boxes over more than 3 x 3 blocks are drawn as they are.
+// Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
+// they are.
 bool occluded(vec3 c, float r, ivec4 box) {
-  float len = length(c), gap = len - r;
-  if (!(gap >= 0.01 * len) || !finite(gap)) return false;
-  uint nearest = floatBitsToUint(gap * (1.0 - 1.0e-4));
+  float len = length(c);
+  if (!hiz_holds(len, r)) return false;
+  uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
   uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
   if (any(greaterThan(span, uvec2(2u)))) return false;
@@ -84,8 +92,8 @@ bool occluded(vec3 c, float r, ivec4 box) {
 void mark_occluder(vec3 c, float r) {
   RasterParams p = pc.params;
   float len = length(c);
-  // In front of the eye and not near it, as occluded() asks.
-  if (!(len - r >= 0.01 * len) || !finite(len) || c.z <= r) return;
+  // In front of the eye, and not near it.
+  if (!hiz_holds(len, r) || c.z <= r) return;
   // An image-plane point (tan units) within s of the centre's projection sees the centre within
   // asin(s) of the ray to it, so the disk of radius 0.99 r / |c| lies inside the silhouette: its
   // rays pass within 0.99 r of the centre. The 1% is far wider than the rounding of the
