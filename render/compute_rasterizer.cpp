@@ -24,17 +24,28 @@ static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
+                   kCoarseGroup = 256;
 // Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
 constexpr uint64_t kSurvivorGroups = 4096;
 
-// Occlusion culling's hiz blocks (common/hiz.glsl) across an image, and their bytes.
-uint32_t hiz_blocks_x(const FrameRequest& request) {
-  return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
+// A level of occlusion culling's hiz (common/hiz.glsl), blocks of 2 x 2 tiles of `side` pixels:
+// its blocks across an image, and their bytes.
+uint32_t hiz_blocks_x(const FrameRequest& request, uint32_t side = glsl::kHizTileSide) {
+  return (request.width + 2 * side - 1) / (2 * side);
 }
-uint64_t hiz_bytes(const FrameRequest& request) {
-  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
-  return uint64_t{hiz_blocks_x(request)} * down * 4 * sizeof(uint32_t);
+uint64_t hiz_level_bytes(const FrameRequest& request, uint32_t side) {
+  const uint64_t down = (request.height + 2 * side - 1) / (2 * side);
+  return uint64_t{hiz_blocks_x(request, side)} * down * 4 * sizeof(uint32_t);
+}
+// The marks, then their coarse level where there is one (a shift of 0: none).
+uint64_t hiz_bytes(const FrameRequest& request, uint32_t coarse_shift) {
+  return hiz_level_bytes(request, glsl::kHizTileSide) +
+         (coarse_shift ? hiz_level_bytes(request, 1u << coarse_shift) : 0);
+}
+uint64_t hiz_coarse_tiles(const FrameRequest& request, uint32_t coarse_shift) {
+  const uint32_t side = 1u << coarse_shift;
+  return uint64_t{(request.width + side - 1) / side} * ((request.height + side - 1) / side);
 }
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
@@ -110,6 +121,12 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   VKI_REQUIRE(
       options.marked_runs_every <= kMostMarkedRunsEvery, UsageError,
       "marked runs every " << options.marked_runs_every << ": at most " << kMostMarkedRunsEvery);
+  const uint32_t coarse = options.coarse_hiz_side;
+  VKI_REQUIRE(coarse == 0 || (coarse >= glsl::kHizBlockSide && coarse <= kMostCoarseHizSide &&
+                              (coarse & (coarse - 1)) == 0),
+              UsageError,
+              "coarse hiz side " << coarse << ": expected a power of two from "
+                                 << glsl::kHizBlockSide << " to " << kMostCoarseHizSide);
   VKI_REQUIRE(options.cull_streams <= kMostCullStreams, UsageError,
               "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
   if (options.renderer == Renderer::Graphics)
@@ -130,6 +147,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
+      coarse_shift_ = static_cast<uint32_t>(std::countr_zero(coarse ? coarse : kCoarseHizSide));
+      coarse_pass_ = &context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t));
     }
     std::vector<uint32_t> marks = pass1_constants();
     marks.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5
@@ -209,7 +228,7 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
   if (!occluded_pass_) return 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
-  return hiz_bytes(request) + list + order;
+  return hiz_bytes(request, coarse_shift_) + list + order;
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -259,7 +278,8 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
   // The hiz marks hold over the whole frame, since keys only decrease: each chunk's cull behind
   // those of the chunks before and its own.
-  if (occlusion) vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request), 0xffffffffu);
+  if (occlusion)
+    vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request, coarse_shift_), 0xffffffffu);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     if (c > 0)
       vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
@@ -287,7 +307,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, params, c, passes, timestamps);
+      record_small_pass(cb, request, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -296,10 +316,11 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 }
 
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
-// them (rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot; or
-// rasterize_occluded.comp).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                                          const PassChoice& passes, vk::Timestamps& timestamps) {
+// them (rasterize_occluded_list.comp, after the first marks' coarse level, then its survivors,
+// binned or not, from a second slot; or rasterize_occluded.comp).
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
+                                          uint64_t params, size_t chunk, const PassChoice& passes,
+                                          vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
@@ -311,6 +332,12 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
+    if (coarse_pass_) {
+      const vk::Grid coarse = vk::grid_for(
+          (hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup, max_groups);
+      coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
+      vk::compute_to_compute_barrier(cb);
+    }
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
     // As many workgroups as the list pass's streams hold (rasterize_occluded_list.comp; one
     // stream where it has none).
@@ -393,8 +420,13 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
     p.cull_streams = cull_streams_;
-    vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, hiz_, hiz_bytes(request, coarse_shift_), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
+    if (coarse_pass_) {
+      p.hiz_coarse = p.hiz + hiz_level_bytes(request, glsl::kHizTileSide);
+      p.coarse_shift = coarse_shift_;
+      p.coarse_blocks_x = hiz_blocks_x(request, 1u << coarse_shift_);
+    }
     if (survivors_pass_) {
       vk::reserve(context_, survivors_, survivor_list_bytes(largest_chunk_),
                   vk::MemoryIntent::DeviceLocal);
@@ -441,6 +473,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
       q.bin_of = p.survivor_bin_of;
       q.segments = 0;
+      q.hiz_coarse = 0;  // the coarse level, stale now, would cull none of what pass 1 kept
       q.bin_group_particles = bin_group_particles(largest_chunk_);
       std::memcpy(slots + (chunks + c) * sizeof q, &q, sizeof q);
     }
@@ -493,12 +526,14 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     counters.large += c.large;
     counters.splats += c.splats;
     counters.occluded += c.occluded;
+    counters.occluded_coarse += c.occluded_coarse;
   }
   frame.counts.skipped = counters.skipped;
   frame.counts.culled = counters.culled;
   frame.counts.large = counters.large;
   frame.counts.splats = counters.splats;
   frame.counts.occluded = counters.occluded;
+  frame.counts.occluded_coarse = counters.occluded_coarse;
 }
 
 void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame, Readback rgba) {

@@ -92,8 +92,8 @@ class ComputeRasterizer {
     bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
-  void record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                         const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
+                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
@@ -117,7 +117,11 @@ class ComputeRasterizer {
   const vk::ComputePipeline* occluders_pass_ = nullptr;  // where occlusion culling may run
   const vk::ComputePipeline* occluded_pass_ = nullptr;
   uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
-  uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
+  // Its coarse level, where pass 1 tests one (shaders/hiz_coarse.comp): tiles of
+  // 1 << coarse_shift_ pixels.
+  const vk::ComputePipeline* coarse_pass_ = nullptr;
+  uint32_t coarse_shift_ = 0;
+  uint32_t cull_streams_ = 1;  // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;

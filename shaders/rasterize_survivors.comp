@@ -22,7 +22,8 @@ void main() {
   uint hidden = 0u;
   for (uint slot = thread; slot < listed; slot += lanes) {
     Footprint f = load_survivor(p.order != 0ul ? Order(p.order).v[slot] : slot);
-    if (occluded(f.c, f.radius, f.box)) {
+    bool coarse;  // never: this pass's RasterParams have no coarse level
+    if (occluded(f.c, f.radius, f.box, coarse)) {
       ++hidden;
     } else {
       draw_footprint(f);

@@ -57,8 +57,12 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint cull_streams;         // places pass 1 with a survivor list reads from at once, >= 1
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
+  uint64_t hiz_coarse;       // pass 1 on GPUs: the coarse level of the first marks, uvec4 per
+                             // block (common/hiz.glsl), or 0
+  uint coarse_shift;         // its tiles are 1 << coarse_shift pixels across
+  uint coarse_blocks_x;      // its blocks across the image
 };
-const uint kRasterParamsBytes = 264u;
+const uint kRasterParamsBytes = 280u;
 
 // Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
 // (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile
@@ -89,12 +93,13 @@ struct RasterCounters {
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounters {
 #endif
-  uint skipped;   // non-finite position or radius not positive and finite
-  uint culled;    // behind the eye, containing the eye, or outside the image
-  uint large;     // footprints sent to the large pass
-  uint splats;    // drawn as one-pixel splats (fast quality)
-  uint occluded;  // in view, behind the hiz marks of occlusion culling (kOcclusionCulled)
-  uint pad[3];
+  uint skipped;          // non-finite position or radius not positive and finite
+  uint culled;           // behind the eye, containing the eye, or outside the image
+  uint large;            // footprints sent to the large pass
+  uint splats;           // drawn as one-pixel splats (fast quality)
+  uint occluded;         // in view, behind the hiz marks of occlusion culling (kOcclusionCulled)
+  uint occluded_coarse;  // of those, behind pass 1's coarse level (common/hiz.glsl)
+  uint pad[2];
 };
 const uint kRasterCountersBytes = 32u;
 

@@ -111,15 +111,26 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingDropsWhatABigSphereHides) {
   r.width = r.height = 256;
   r.camera = {{0, 0, 30}, {0, 0, 0}, {0, 1, 0}, 40};
   r.want_ids = true;
-  for (OcclusionSurvivors survivors : {OcclusionSurvivors::Workgroup, OcclusionSurvivors::List}) {
-    SCOPED_TRACE(int(survivors));
+  // The list's coarse level: of 4-pixel tiles, inside the big sphere's marks, which the first
+  // pass makes (its sample holds particle 0), it culls some of the spheres behind; of 16-pixel
+  // tiles, wider than that sphere's inner disk (11.6 pixels), none.
+  for (auto [survivors, coarse_side] : {std::pair{OcclusionSurvivors::Workgroup, 0u},
+                                        {OcclusionSurvivors::List, 4u},
+                                        {OcclusionSurvivors::List, 16u}}) {
+    SCOPED_TRACE(testing::Message() << int(survivors) << " " << coarse_side);
     RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
-                        .occlusion_survivors = survivors};
+                        .occlusion_survivors = survivors,
+                        .coarse_hiz_side = coarse_side};
     RasterOptions off = on;
     off.occlusion_culling = OcclusionCulling::Off;
     const Frame culled = ComputeRasterizer(context(), on).render(p, r);
     EXPECT_EQ(culled.counts.in_view(), p.size());
     EXPECT_EQ(culled.counts.occluded, uint64_t{behind});
+    if (coarse_side == 4u) {
+      EXPECT_GT(culled.counts.occluded_coarse, 0u);
+    } else {
+      EXPECT_EQ(culled.counts.occluded_coarse, 0u);
+    }
     expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
   }
 }
@@ -168,6 +179,14 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
        .occlusion_survivors = OcclusionSurvivors::List,
        .marked_runs_every = 1000,
        .cull_streams = 7},
+      // Its coarse level, of the smallest and the largest tiles, from every particle's marks.
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .marked_runs_every = 1,
+       .coarse_hiz_side = 4},
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .coarse_hiz_side = kMostCoarseHizSide},
       // The list sorted into screen bins: alone, and beside the particles' own binned order in
       // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
@@ -193,6 +212,10 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       expect_same_frame(culled, all);
       EXPECT_EQ(culled.counts.splats, all.counts.splats);
       EXPECT_EQ(all.counts.occluded, 0u);
+      EXPECT_LE(culled.counts.occluded_coarse, culled.counts.occluded);
+      if (on.occlusion_survivors == OcclusionSurvivors::Workgroup) {
+        EXPECT_EQ(culled.counts.occluded_coarse, 0u);  // no coarse level there
+      }
       if (quality == Quality::Exact) {
         EXPECT_GT(culled.counts.occluded, p.size() / 4);
       }
@@ -226,6 +249,8 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(ComputeRasterizer(context(), {.marked_runs_every = kMostMarkedRunsEvery + 1}),
                UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
+  for (uint32_t side : {1u, 2u, 12u, 2 * kMostCoarseHizSide})
+    EXPECT_THROW(ComputeRasterizer(context(), {.coarse_hiz_side = side}), UsageError) << side;
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
