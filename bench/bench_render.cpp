@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
-  uint32_t marked_runs_every = 0, coarse_hiz_side = 0, cull_streams = 0;
+  uint32_t marked_runs_every = 0, coarse_hiz_side = 0, cull_parts = 0, cull_streams = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
                  "the first marks, in tiles of N pixels (a power of two from 4 to 256; 0: the "
                  "default)")
       ->capture_default_str();
+  app.add_option("--cull-parts", cull_parts,
+                 "Occlusion culling with a survivor list: pass 1 in N dispatches, the coarse level "
+                 "built again before each (0: the default)")
+      ->capture_default_str();
   app.add_option("--cull-streams", cull_streams,
                  "Occlusion culling with a survivor list: pass 1 reads from N places of the input "
                  "at once (0: the default)")
@@ -127,6 +131,7 @@ int main(int argc, char** argv) {
     options.screen_bins_x = bins_x;
     options.marked_runs_every = marked_runs_every;
     options.coarse_hiz_side = coarse_hiz_side;
+    options.cull_parts = cull_parts;
     options.cull_streams = cull_streams;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
@@ -179,6 +184,7 @@ int main(int argc, char** argv) {
         {"screen_bins_x", bins_x},
         {"marked_runs_every", marked_runs_every},
         {"coarse_hiz_side", coarse_hiz_side},
+        {"cull_parts", cull_parts},
         {"cull_streams", cull_streams},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},

@@ -127,6 +127,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
               UsageError,
               "coarse hiz side " << coarse << ": expected a power of two from "
                                  << glsl::kHizBlockSide << " to " << kMostCoarseHizSide);
+  VKI_REQUIRE(options.cull_parts <= kMostCullParts, UsageError,
+              "cull parts " << options.cull_parts << ": at most " << kMostCullParts);
   VKI_REQUIRE(options.cull_streams <= kMostCullStreams, UsageError,
               "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
   if (options.renderer == Renderer::Graphics)
@@ -147,6 +149,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
+      cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
       coarse_shift_ = static_cast<uint32_t>(std::countr_zero(coarse ? coarse : kCoarseHizSide));
       coarse_pass_ = &context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t));
     }
@@ -315,6 +318,22 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   keys_written_barrier(cb, raster_stages);
 }
 
+// Pass 1 with a survivor list: its workgroups along each stream (rasterize_occluded_list.comp),
+// and the first of them part k reads and how many.
+uint64_t ComputeRasterizer::stream_groups(uint64_t count) const {
+  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
+  return (groups + cull_streams_ - 1) / cull_streams_;
+}
+std::pair<uint64_t, uint64_t> ComputeRasterizer::cull_part(uint64_t along, uint32_t k) const {
+  const uint64_t first = k * along / cull_parts_;
+  return {first, (k + 1) * along / cull_parts_ - first};
+}
+// The RasterParams slot of part k of chunk `chunk`'s pass 1, after the chunks' and their survivor
+// lists' (where pass 1 has more parts than one).
+size_t ComputeRasterizer::part_slot(size_t chunk, uint32_t k) const {
+  return 2 * chunks_.size() + chunk * cull_parts_ + k;
+}
+
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
 // them (rasterize_occluded_list.comp, after the first marks' coarse level, then its survivors,
 // binned or not, from a second slot; or rasterize_occluded.comp).
@@ -332,18 +351,30 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
+    const vk::Grid coarse = vk::grid_for(
+        (hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup, max_groups);
     if (coarse_pass_) {
-      const vk::Grid coarse = vk::grid_for(
-          (hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup, max_groups);
       coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
       vk::compute_to_compute_barrier(cb);
     }
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
-    // As many workgroups as the list pass's streams hold (rasterize_occluded_list.comp; one
-    // stream where it has none).
-    const vk::Grid streamed =
-        vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
-    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
+    // In cull_parts_ dispatches, each as many workgroups along every stream as its RasterParams
+    // say (rasterize_occluded_list.comp; one stream and one part where it has none), the coarse
+    // level summing up the marks so far again before each but the first.
+    const uint64_t along = stream_groups(count);
+    for (uint32_t k = 0; k < cull_parts_; ++k) {
+      const uint64_t part_params =
+          cull_parts_ == 1 ? params
+                           : params_.address() + part_slot(chunk, k) * sizeof(glsl::RasterParams);
+      if (k > 0) {
+        vk::compute_to_compute_barrier(cb);
+        coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
+        vk::compute_to_compute_barrier(cb);
+      }
+      const auto [first, alongs] = cull_part(along, k);
+      const vk::Grid streamed = vk::grid_for(alongs * cull_streams_, max_groups);
+      pass1(*occluded_pass_, passes).dispatch(cb, &part_params, streamed.x, streamed.y);
+    }
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
     const vk::Grid grid = vk::grid_for(groups, max_groups);
@@ -450,9 +481,10 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.pixels_batched = pixels_batched;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling on
-  // GPUs each chunk's survivor list's.
+  // GPUs each chunk's survivor list's, and where pass 1 has more parts than one, each part's.
   const size_t chunks = chunks_.size();
-  const size_t slots_per_chunk = occlusion && survivors_pass_ ? 2 : 1;
+  const size_t slots_per_chunk =
+      occlusion && survivors_pass_ ? 2 + (cull_parts_ > 1 ? cull_parts_ : 0) : 1;
   vk::reserve(context_, params_, slots_per_chunk * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
@@ -464,7 +496,16 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.first_index = static_cast<uint32_t>(chunk.first);
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
     p.occlusion_pass = occlusion ? glsl::kOcclusionCulled : glsl::kOcclusionAll;
+    p.cull_first_along = 0;
+    p.cull_alongs = static_cast<uint32_t>(stream_groups(chunk.count));
     std::memcpy(slots + c * sizeof p, &p, sizeof p);
+    for (uint32_t k = 0; occlusion && survivors_pass_ && cull_parts_ > 1 && k < cull_parts_; ++k) {
+      glsl::RasterParams part = p;
+      const auto [first, alongs] = cull_part(p.cull_alongs, k);
+      part.cull_first_along = static_cast<uint32_t>(first);
+      part.cull_alongs = static_cast<uint32_t>(alongs);
+      std::memcpy(slots + part_slot(c, k) * sizeof p, &part, sizeof p);
+    }
     if (occlusion && survivors_pass_) {
       // The survivor list's passes: its sort into screen bins, and its drawing, in the binned
       // order or in the list's own.

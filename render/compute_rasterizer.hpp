@@ -100,6 +100,9 @@ class ComputeRasterizer {
                           const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
+  uint64_t stream_groups(uint64_t count) const;
+  std::pair<uint64_t, uint64_t> cull_part(uint64_t along, uint32_t k) const;
+  size_t part_slot(size_t chunk, uint32_t k) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
   // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap
   // (common/hiz.glsl).
@@ -122,6 +125,7 @@ class ComputeRasterizer {
   const vk::ComputePipeline* coarse_pass_ = nullptr;
   uint32_t coarse_shift_ = 0;
   uint32_t cull_streams_ = 1;  // occluded_pass_'s (rasterize_occluded_list.comp)
+  uint32_t cull_parts_ = 1;    // and its dispatches, the coarse level built before each
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;

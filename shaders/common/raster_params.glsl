@@ -61,8 +61,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
                              // block (common/hiz.glsl), or 0
   uint coarse_shift;         // its tiles are 1 << coarse_shift pixels across
   uint coarse_blocks_x;      // its blocks across the image
+  uint cull_first_along;     // pass 1 with a survivor list: the workgroups along every stream
+  uint cull_alongs;          // that this dispatch reads, from the first, and how many
 };
-const uint kRasterParamsBytes = 280u;
+const uint kRasterParamsBytes = 288u;
 
 // Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
 // (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile
@@ -75,11 +77,12 @@ const uint kRasterParamsBytes = 280u;
 // beside drawing ones. On a CPU device occluders.comp first marks every particle, and
 // rasterize_occluded.comp gathers each workgroup's survivors in shared memory for its first
 // threads to draw. On a GPU, whose idle subgroups would leave too few to hide the key reads'
-// latency, occluders.comp marks a sample, rasterize_occluded_list.comp marks each sphere it
-// keeps and lists it, and rasterize_survivors.comp tests the list again, now against every mark
-// of the chunk, and draws it with every subgroup full; where the key image exceeds the cache,
-// after the binning passes sorted the list into screen bins (common/screen_bins.glsl). Marking
-// as pass 1 goes reads the spheres once where marking every particle first read them twice.
+// latency, occluders.comp marks a sample, hiz_coarse.comp sums it up in a coarse level that
+// pass 1 tests first, rasterize_occluded_list.comp marks each sphere it keeps and lists it, and
+// rasterize_survivors.comp tests the list again, now against every mark of the chunk, and draws
+// it with every subgroup full; where the key image exceeds the cache, after the binning passes
+// sorted the list into screen bins (common/screen_bins.glsl). Marking as pass 1 goes reads the
+// spheres once where marking every particle first read them twice.
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;

@@ -178,7 +178,12 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
        .marked_runs_every = 1000,
+       .cull_parts = 1,
        .cull_streams = 7},
+      // In more parts than pass 1 has workgroups along a stream (most read nothing).
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .cull_parts = kMostCullParts},
       // Its coarse level, of the smallest and the largest tiles, from every particle's marks.
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
@@ -249,6 +254,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(ComputeRasterizer(context(), {.marked_runs_every = kMostMarkedRunsEvery + 1}),
                UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
+  EXPECT_THROW(ComputeRasterizer(context(), {.cull_parts = kMostCullParts + 1}), UsageError);
   for (uint32_t side : {1u, 2u, 12u, 2 * kMostCoarseHizSide})
     EXPECT_THROW(ComputeRasterizer(context(), {.coarse_hiz_side = side}), UsageError) << side;
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
@@ -276,10 +282,11 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_EQ(parse_occlusion_survivors("binned"), OcclusionSurvivors::Binned);
 }
 
-// Pass 1 with a survivor list reads from cull_streams places of the input at once. Past the
-// device's workgroups in one dimension the grid is split over two and may hold more workgroups
-// than the streams (here one more for 7 streams): those must read nothing, so that every
-// particle is tested, counted and drawn once.
+// Pass 1 with a survivor list reads from cull_streams places of the input at once, in cull_parts
+// dispatches. Past the device's workgroups in one dimension the grid is split over two and may
+// hold more workgroups than the streams (here one more for 7 streams): those must read nothing,
+// so that every particle is tested, counted and drawn once; and so must parts that do not
+// divide the streams' workgroups.
 TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   const uint64_t groups = uint64_t{context().info().max_compute_work_group_count[0]} + 1000;
   Particles p = random_particles(groups * 128, 5);
@@ -287,14 +294,19 @@ TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   const FrameRequest r = full_request(p, 40, 30, View::Iso);
   RasterOptions options = {.occlusion_culling = OcclusionCulling::On,
                            .occlusion_survivors = OcclusionSurvivors::List,
+                           .cull_parts = 1,
                            .cull_streams = 1};
   const Frame in_order = ComputeRasterizer(context(), options).render(p, r);
   EXPECT_GT(in_order.counts.occluded, p.size() / 4);
-  options.cull_streams = 7;
-  const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
-  expect_same_frame(streamed, in_order);
-  EXPECT_EQ(streamed.counts.culled, in_order.counts.culled);
-  EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
+  for (uint32_t parts : {1u, 3u}) {
+    SCOPED_TRACE(parts);
+    options.cull_parts = parts;
+    options.cull_streams = 7;
+    const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
+    expect_same_frame(streamed, in_order);
+    EXPECT_EQ(streamed.counts.culled, in_order.counts.culled);
+    EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
+  }
 }
 
 }  // namespace
