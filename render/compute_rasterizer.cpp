@@ -514,7 +514,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
       q.bin_of = p.survivor_bin_of;
       q.segments = 0;
-      q.hiz_coarse = 0;  // the coarse level, stale now, would cull none of what pass 1 kept
       q.bin_group_particles = bin_group_particles(largest_chunk_);
       std::memcpy(slots + (chunks + c) * sizeof q, &q, sizeof q);
     }

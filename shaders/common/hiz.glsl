@@ -69,15 +69,11 @@ bool beyond_marks(uint64_t level, uint blocks_x, uvec2 first, uvec2 last, uint n
   uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
   if (any(greaterThan(span, uvec2(2u)))) return false;
   if (all(lessThanEqual(span, uvec2(1u)))) {
-    uint farthest = farthest_mark(level, blocks_x, top_left, first, last);
-    if (span.x > 0u)
-      farthest = max(
-          farthest, farthest_mark(level, blocks_x, uvec2(bottom_right.x, top_left.y), first, last));
-    if (span.y > 0u)
-      farthest = max(
-          farthest, farthest_mark(level, blocks_x, uvec2(top_left.x, bottom_right.y), first, last));
-    if (span.x > 0u && span.y > 0u)
-      farthest = max(farthest, farthest_mark(level, blocks_x, bottom_right, first, last));
+    uint farthest =
+        max(max(farthest_mark(level, blocks_x, top_left, first, last),
+                farthest_mark(level, blocks_x, uvec2(bottom_right.x, top_left.y), first, last)),
+            max(farthest_mark(level, blocks_x, uvec2(top_left.x, bottom_right.y), first, last),
+                farthest_mark(level, blocks_x, bottom_right, first, last)));
     return farthest < nearest;
   }
   for (uint k = 0u; k < 9u; ++k)
@@ -92,9 +88,11 @@ bool beyond_marks(uint64_t level, uint blocks_x, uvec2 first, uvec2 last, uint n
 // cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
 // computes is at least that, less rounding of a few ulps, and the margin below is far wider.
 // Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
-// they are. Where pass 1 has a coarse level (hiz_coarse) its tiles are tested first (`coarse`
-// then says it culled the sphere): each holds the farthest first mark within it, which later
-// marks only lower, so it culls only what the marks would, with fewer loads from a smaller table.
+// they are. In a shader defining VKI_COARSE_HIZ (pass 1 with a survivor list; on a CPU device
+// even a branch not taken costs), the tiles of the coarse level (hiz_coarse) are tested first
+// (`coarse` then says it culled the sphere): each holds the farthest first mark within it, which
+// later marks only lower, so it culls only what the marks would, with fewer loads from a
+// smaller table.
 bool occluded(vec3 c, float r, ivec4 box, out bool coarse) {
   RasterParams p = pc.params;
   coarse = false;
@@ -102,12 +100,16 @@ bool occluded(vec3 c, float r, ivec4 box, out bool coarse) {
   if (!hiz_holds(len, r)) return false;
   uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
   uvec2 first = uvec2(box.xy), last = uvec2(box.zw);
-  if (any(greaterThan(last / kHizBlockSide - first / kHizBlockSide, uvec2(2u)))) return false;
-  coarse =
-      p.hiz_coarse != 0ul && beyond_marks(p.hiz_coarse, p.coarse_blocks_x, first >> p.coarse_shift,
-                                          last >> p.coarse_shift, nearest);
-  return coarse ||
-         beyond_marks(p.hiz, p.hiz_blocks_x, first / kHizTileSide, last / kHizTileSide, nearest);
+#ifdef VKI_COARSE_HIZ
+  // Only boxes the marks' test takes (within 3 x 3 of their blocks) go to the coarse level.
+  if (p.hiz_coarse != 0ul &&
+      all(lessThanEqual(last / kHizBlockSide - first / kHizBlockSide, uvec2(2u)))) {
+    coarse = beyond_marks(p.hiz_coarse, p.coarse_blocks_x, first >> p.coarse_shift,
+                          last >> p.coarse_shift, nearest);
+    if (coarse) return true;
+  }
+#endif
+  return beyond_marks(p.hiz, p.hiz_blocks_x, first / kHizTileSide, last / kHizTileSide, nearest);
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
