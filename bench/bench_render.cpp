@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   app.add_option("--coarse-hiz-side", coarse_hiz_side,
                  "Occlusion culling with a survivor list: pass 1 tests first a coarse level of "
                  "the first marks, in tiles of N pixels (a power of two from 4 to 256; 0: the "
-                 "default)")
+                 "default, none)")
       ->capture_default_str();
   app.add_option("--cull-parts", cull_parts,
                  "Occlusion culling with a survivor list: pass 1 in N dispatches, the coarse level "

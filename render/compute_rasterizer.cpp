@@ -143,19 +143,19 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     const bool list = survivors == OcclusionSurvivors::List ||
                       survivors == OcclusionSurvivors::Binned ||
                       (survivors == OcclusionSurvivors::Auto && !cpu_device);
-    occluded_pass_ =
-        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
-                          sizeof(uint64_t), pass1_constants());
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
       cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
-      coarse_shift_ = static_cast<uint32_t>(std::countr_zero(coarse ? coarse : kCoarseHizSide));
-      coarse_pass_ = &context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t));
+      if (const uint32_t side = coarse ? coarse : kCoarseHizSide; side != 0) {
+        coarse_shift_ = static_cast<uint32_t>(std::countr_zero(side));
+        coarse_pass_ = &context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t));
+      }
     }
-    std::vector<uint32_t> marks = pass1_constants();
-    marks.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5
-    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), marks);
+    occluded_pass_ =
+        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
+                          sizeof(uint64_t), pass1_constants());
+    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), pass1_constants());
     if (list)
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -171,8 +171,13 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
 
 std::vector<uint32_t> ComputeRasterizer::pass1_constants(bool pixels_batched) const {
   const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1,
-          cpu_device};
+  return {!deferred_,
+          options_.early_depth_test,
+          0,
+          pixels_batched ? kBatchedPixels : 1,
+          cpu_device,
+          marked_runs_every_,
+          coarse_pass_ != nullptr};
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -366,7 +371,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
       const uint64_t part_params =
           cull_parts_ == 1 ? params
                            : params_.address() + part_slot(chunk, k) * sizeof(glsl::RasterParams);
-      if (k > 0) {
+      if (k > 0 && coarse_pass_) {
         vk::compute_to_compute_barrier(cb);
         coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
         vk::compute_to_compute_barrier(cb);

@@ -104,8 +104,9 @@ class ComputeRasterizer {
   std::pair<uint64_t, uint64_t> cull_part(uint64_t along, uint32_t k) const;
   size_t part_slot(size_t chunk, uint32_t k) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
-  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap
-  // (common/hiz.glsl).
+  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap,
+  // kMarkedRunsEvery (occluders.comp), kCoarseHiz (common/hiz.glsl); a shader without one of
+  // them ignores it.
   std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const;
   // One of pass 1's pipelines as a frame runs it: `pass` itself (each pixel in turn), or the
   // same shader batching pixels, created on first use.
@@ -114,16 +115,17 @@ class ComputeRasterizer {
   vk::Context& context_;
   RasterOptions options_;
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
+  // Occlusion culling's sample (shaders/occluders.comp) and coarse level, where pass 1 tests one
+  // (shaders/hiz_coarse.comp): tiles of 1 << coarse_shift_ pixels. Before the pipelines, whose
+  // constants (pass1_constants) they are.
+  uint32_t marked_runs_every_ = 1;
+  const vk::ComputePipeline* coarse_pass_ = nullptr;
+  uint32_t coarse_shift_ = 0;
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluders_pass_ = nullptr;  // where occlusion culling may run
   const vk::ComputePipeline* occluded_pass_ = nullptr;
-  uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
-  // Its coarse level, where pass 1 tests one (shaders/hiz_coarse.comp): tiles of
-  // 1 << coarse_shift_ pixels.
-  const vk::ComputePipeline* coarse_pass_ = nullptr;
-  uint32_t coarse_shift_ = 0;
   uint32_t cull_streams_ = 1;  // occluded_pass_'s (rasterize_occluded_list.comp)
   uint32_t cull_parts_ = 1;    // and its dispatches, the coarse level built before each
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps

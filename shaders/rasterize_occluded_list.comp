@@ -12,7 +12,6 @@ layout(local_size_x = 128) in;
 
 #define VKI_GROUP_COUNTERS
 #define VKI_MARKS_KEPT
-#define VKI_COARSE_HIZ
 #include "common/draw_particle.glsl"
 
 shared uint group_listed, group_first;

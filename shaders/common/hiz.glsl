@@ -18,6 +18,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HizMarks { u
 // which an H100 measured 1.11x faster for the marks in input order, and more where neighbouring
 // threads mark the same tiles (docs/performance.md). Id 4: the pass-1 constants hold 0 to 3.
 layout(constant_id = 4) const bool kMarksBySwap = false;
+// True in pass 1 with a survivor list where it has a coarse level (RasterOptions::coarse_hiz_side):
+// a constant, since on a CPU device even a branch not taken costs (lavapipe: the list's cull pass
+// 1.4x slower), and on a GPU its registers would count.
+layout(constant_id = 6) const bool kCoarseHiz = false;
 
 // The word of tile `tile` in a level of blocks_x blocks across (the marks', or the coarse
 // level's): its block's, then x fastest within the block.
@@ -88,8 +92,7 @@ bool beyond_marks(uint64_t level, uint blocks_x, uvec2 first, uvec2 last, uint n
 // cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
 // computes is at least that, less rounding of a few ulps, and the margin below is far wider.
 // Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
-// they are. In a shader defining VKI_COARSE_HIZ (pass 1 with a survivor list; on a CPU device
-// even a branch not taken costs), the tiles of the coarse level (hiz_coarse) are tested first
+// they are. Where kCoarseHiz, the tiles of the coarse level (hiz_coarse) are tested first
 // (`coarse` then says it culled the sphere): each holds the farthest first mark within it, which
 // later marks only lower, so it culls only what the marks would, with fewer loads from a
 // smaller table.
@@ -100,15 +103,13 @@ bool occluded(vec3 c, float r, ivec4 box, out bool coarse) {
   if (!hiz_holds(len, r)) return false;
   uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
   uvec2 first = uvec2(box.xy), last = uvec2(box.zw);
-#ifdef VKI_COARSE_HIZ
   // Only boxes the marks' test takes (within 3 x 3 of their blocks) go to the coarse level.
-  if (p.hiz_coarse != 0ul &&
+  if (kCoarseHiz && p.hiz_coarse != 0ul &&
       all(lessThanEqual(last / kHizBlockSide - first / kHizBlockSide, uvec2(2u)))) {
     coarse = beyond_marks(p.hiz_coarse, p.coarse_blocks_x, first >> p.coarse_shift,
                           last >> p.coarse_shift, nearest);
     if (coarse) return true;
   }
-#endif
   return beyond_marks(p.hiz, p.hiz_blocks_x, first / kHizTileSide, last / kHizTileSide, nearest);
 }
 

@@ -180,9 +180,11 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
        .marked_runs_every = 1000,
        .cull_parts = 1,
        .cull_streams = 7},
-      // In more parts than pass 1 has workgroups along a stream (most read nothing).
+      // In more parts than pass 1 has workgroups along a stream (most read nothing), the coarse
+      // level built before each.
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
+       .coarse_hiz_side = 8,
        .cull_parts = kMostCullParts},
       // Its coarse level, of the smallest and the largest tiles, from every particle's marks.
       {.screen_bins = ScreenBins::Off,
@@ -301,6 +303,7 @@ TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   for (uint32_t parts : {1u, 3u}) {
     SCOPED_TRACE(parts);
     options.cull_parts = parts;
+    options.coarse_hiz_side = parts > 1 ? 8 : 0;  // built again between the parts
     options.cull_streams = 7;
     const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
     expect_same_frame(streamed, in_order);
