@@ -1,9 +1,10 @@
 #version 460
-// Occlusion culling on GPUs, after the first marks (occluders.comp): the coarse level pass 1
-// tests before the marks (common/hiz.glsl), each of its tiles the farthest mark within it, in
-// blocks of 2 x 2 tiles like the marks. A mark past the image's edge, or of a tile that holds
-// part of a pixel row or column only, was never lowered, so a tile at the edge hides nothing.
-// Later marks only lower the marks, so the level stays a bound for the rest of the frame.
+// Occlusion culling on GPUs where asked for (RasterOptions::coarse_hiz_side), after the first
+// marks (occluders.comp) and between the parts of pass 1: the coarse level it tests before the
+// marks (common/hiz.glsl), each of its tiles the farthest mark within it, in blocks of 2 x 2
+// tiles like the marks. A mark past the image's edge, or of a tile that holds part of a pixel
+// row or column only, was never lowered, so a tile at the edge hides nothing. Later marks only
+// lower the marks, so the level stays a bound for the rest of the frame.
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 256) in;

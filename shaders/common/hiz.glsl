@@ -3,8 +3,8 @@
 // 2 x 2 tiles share one uvec4 (a block, kHizBlockSide pixels square), the blocks row-major: a
 // sphere's test reads the blocks its box touches, one 16-byte load each, mostly four. Loads, not
 // bytes, bound the test (docs/performance.md): row-major tiles took as many loads for a quarter
-// of the marks. Pass 1 on GPUs tests a coarse level of the first marks before them
-// (hiz_coarse.comp), in blocks the same way, of bigger tiles: a box mostly within one block.
+// of the marks. Where asked for, pass 1 on GPUs tests a coarse level of the first marks before
+// them (hiz_coarse.comp), in blocks the same way, of bigger tiles: a box mostly within one block.
 #ifndef VKI_HIZ_GLSL
 #define VKI_HIZ_GLSL
 
@@ -19,8 +19,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HizMarks { u
 // threads mark the same tiles (docs/performance.md). Id 4: the pass-1 constants hold 0 to 3.
 layout(constant_id = 4) const bool kMarksBySwap = false;
 // True in pass 1 with a survivor list where it has a coarse level (RasterOptions::coarse_hiz_side):
-// a constant, since on a CPU device even a branch not taken costs (lavapipe: the list's cull pass
-// 1.4x slower), and on a GPU its registers would count.
+// a constant, since on a CPU device even a branch not taken costs (lavapipe: either cull pass 1.4x
+// slower), and on a GPU its registers would count.
 layout(constant_id = 6) const bool kCoarseHiz = false;
 
 // The word of tile `tile` in a level of blocks_x blocks across (the marks', or the coarse
