@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "io/particle_source.hpp"
@@ -84,23 +86,19 @@ int main(int argc, char** argv) {
                  "culled frames with keys over 32 MiB)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
-  app.add_option("--marked-runs-every", marked_runs_every,
-                 "Occlusion culling with a survivor list: the first pass marks one run of 8 "
-                 "particles in every N (0: the default)")
-      ->capture_default_str();
-  app.add_option("--coarse-hiz-side", coarse_hiz_side,
-                 "Occlusion culling with a survivor list: pass 1 tests first a coarse level of "
-                 "the first marks, in tiles of N pixels (a power of two from 4 to 256; 0: the "
-                 "default, none)")
-      ->capture_default_str();
-  app.add_option("--cull-parts", cull_parts,
-                 "Occlusion culling with a survivor list: pass 1 in N dispatches, the coarse level "
-                 "built again before each (0: the default)")
-      ->capture_default_str();
-  app.add_option("--cull-streams", cull_streams,
-                 "Occlusion culling with a survivor list: pass 1 reads from N places of the input "
-                 "at once (0: the default)")
-      ->capture_default_str();
+  // Occlusion culling's knobs where it lists its survivors (0: RasterOptions' default).
+  for (auto [flag, value, help] :
+       {std::tuple{"--marked-runs-every", &marked_runs_every,
+                   "the first pass marks one run of 8 particles in every N"},
+        {"--coarse-hiz-side", &coarse_hiz_side,
+         "pass 1 tests first a coarse level of the first marks, in tiles of N pixels (a power of "
+         "two from 4 to 256; by default none)"},
+        {"--cull-parts", &cull_parts, "pass 1 in N dispatches, the coarse level built before each"},
+        {"--cull-streams", &cull_streams, "pass 1 reads from N places of the input at once"}})
+    app.add_option(
+           flag, *value,
+           std::string("Occlusion culling with a survivor list: ") + help + " (0: the default)")
+        ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();

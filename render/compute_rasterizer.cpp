@@ -333,10 +333,22 @@ std::pair<uint64_t, uint64_t> ComputeRasterizer::cull_part(uint64_t along, uint3
   const uint64_t first = k * along / cull_parts_;
   return {first, (k + 1) * along / cull_parts_ - first};
 }
-// The RasterParams slot of part k of chunk `chunk`'s pass 1, after the chunks' and their survivor
-// lists' (where pass 1 has more parts than one).
+// The RasterParams slot of part k of chunk `chunk`'s pass 1 with a survivor list, after the
+// chunks' and their survivor lists'.
 size_t ComputeRasterizer::part_slot(size_t chunk, uint32_t k) const {
   return 2 * chunks_.size() + chunk * cull_parts_ + k;
+}
+
+// The coarse level of the hiz marks so far, where pass 1 tests one (hiz_coarse.comp), ready for
+// the pass after it.
+void ComputeRasterizer::record_coarse_level(VkCommandBuffer cb, const FrameRequest& request,
+                                            uint64_t params) {
+  if (!coarse_pass_) return;
+  const vk::Grid grid =
+      vk::grid_for((hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup,
+                   context_.info().max_compute_work_group_count[0]);
+  coarse_pass_->dispatch(cb, &params, grid.x, grid.y);
+  vk::compute_to_compute_barrier(cb);
 }
 
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
@@ -348,41 +360,30 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
-  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
     const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
     const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
-    vk::compute_to_compute_barrier(cb);
-    const vk::Grid coarse = vk::grid_for(
-        (hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup, max_groups);
-    if (coarse_pass_) {
-      coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
-      vk::compute_to_compute_barrier(cb);
-    }
-    timestamps.write(cb, chunk_stamp(chunk, kCullStart));
     // In cull_parts_ dispatches, each as many workgroups along every stream as its RasterParams
-    // say (rasterize_occluded_list.comp; one stream and one part where it has none), the coarse
-    // level summing up the marks so far again before each but the first.
+    // slot says (rasterize_occluded_list.comp; one stream and one part, the chunk's own slot,
+    // where it has none), each after the coarse level summed up the marks so far.
     const uint64_t along = stream_groups(count);
     for (uint32_t k = 0; k < cull_parts_; ++k) {
+      vk::compute_to_compute_barrier(cb);
+      record_coarse_level(cb, request, params);
+      if (k == 0) timestamps.write(cb, chunk_stamp(chunk, kCullStart));
       const uint64_t part_params =
-          cull_parts_ == 1 ? params
-                           : params_.address() + part_slot(chunk, k) * sizeof(glsl::RasterParams);
-      if (k > 0 && coarse_pass_) {
-        vk::compute_to_compute_barrier(cb);
-        coarse_pass_->dispatch(cb, &params, coarse.x, coarse.y);
-        vk::compute_to_compute_barrier(cb);
-      }
-      const auto [first, alongs] = cull_part(along, k);
-      const vk::Grid streamed = vk::grid_for(alongs * cull_streams_, max_groups);
+          survivors_pass_ ? params_.address() + part_slot(chunk, k) * sizeof(glsl::RasterParams)
+                          : params;
+      const vk::Grid streamed =
+          vk::grid_for(cull_part(along, k).second * cull_streams_, max_groups);
       pass1(*occluded_pass_, passes).dispatch(cb, &part_params, streamed.x, streamed.y);
     }
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
-    const vk::Grid grid = vk::grid_for(groups, max_groups);
+    const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
     pass1(small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
   }
   if (occlusion && survivors_pass_) {
@@ -486,10 +487,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.pixels_batched = pixels_batched;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling on
-  // GPUs each chunk's survivor list's, and where pass 1 has more parts than one, each part's.
+  // GPUs each chunk's survivor list's, and each part of its pass 1.
   const size_t chunks = chunks_.size();
-  const size_t slots_per_chunk =
-      occlusion && survivors_pass_ ? 2 + (cull_parts_ > 1 ? cull_parts_ : 0) : 1;
+  const size_t slots_per_chunk = occlusion && survivors_pass_ ? 2 + cull_parts_ : 1;
   vk::reserve(context_, params_, slots_per_chunk * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
@@ -501,12 +501,10 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.first_index = static_cast<uint32_t>(chunk.first);
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
     p.occlusion_pass = occlusion ? glsl::kOcclusionCulled : glsl::kOcclusionAll;
-    p.cull_first_along = 0;
-    p.cull_alongs = static_cast<uint32_t>(stream_groups(chunk.count));
     std::memcpy(slots + c * sizeof p, &p, sizeof p);
-    for (uint32_t k = 0; occlusion && survivors_pass_ && cull_parts_ > 1 && k < cull_parts_; ++k) {
+    for (uint32_t k = 0; occlusion && survivors_pass_ && k < cull_parts_; ++k) {
       glsl::RasterParams part = p;
-      const auto [first, alongs] = cull_part(p.cull_alongs, k);
+      const auto [first, alongs] = cull_part(stream_groups(chunk.count), k);
       part.cull_first_along = static_cast<uint32_t>(first);
       part.cull_alongs = static_cast<uint32_t>(alongs);
       std::memcpy(slots + part_slot(c, k) * sizeof p, &part, sizeof p);

@@ -103,6 +103,7 @@ class ComputeRasterizer {
   uint64_t stream_groups(uint64_t count) const;
   std::pair<uint64_t, uint64_t> cull_part(uint64_t along, uint32_t k) const;
   size_t part_slot(size_t chunk, uint32_t k) const;
+  void record_coarse_level(VkCommandBuffer cb, const FrameRequest& request, uint64_t params);
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
   // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap,
   // kMarkedRunsEvery (occluders.comp), kCoarseHiz (common/hiz.glsl); a shader without one of
