@@ -4,6 +4,7 @@
 // variants against the reference are in test_compute_rasterizer.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -290,8 +291,10 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
 // so that every particle is tested, counted and drawn once; and so must parts that do not
 // divide the streams' workgroups.
 TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
-  const uint64_t groups = uint64_t{context().info().max_compute_work_group_count[0]} + 1000;
-  Particles p = random_particles(groups * 128, 5);
+  // More workgroups than one dimension of a grid holds where that is small (lavapipe: 65535); a
+  // GPU's 2^31 - 1 would be 2.7e11 particles, so there the grid stays in one dimension.
+  const uint64_t limit = context().info().max_compute_work_group_count[0];
+  Particles p = random_particles((std::min<uint64_t>(limit, 65535) + 1000) * 128, 5);
   for (Sphere& s : p.spheres) s.radius = 0.04;  // ~2 pixels: most hidden
   const FrameRequest r = full_request(p, 40, 30, View::Iso);
   RasterOptions options = {.occlusion_culling = OcclusionCulling::On,
