@@ -10,8 +10,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <string>
-#include <tuple>
 #include <vector>
 
 #include "io/particle_source.hpp"
@@ -36,7 +34,7 @@ int main(int argc, char** argv) {
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
-  uint32_t marked_runs_every = 0, coarse_hiz_side = 0, cull_parts = 0, cull_streams = 0;
+  uint32_t marked_runs_every = 0, cull_streams = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
@@ -86,19 +84,14 @@ int main(int argc, char** argv) {
                  "culled frames with keys over 32 MiB)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
-  // Occlusion culling's knobs where it lists its survivors (0: RasterOptions' default).
-  for (auto [flag, value, help] :
-       {std::tuple{"--marked-runs-every", &marked_runs_every,
-                   "the first pass marks one run of 8 particles in every N"},
-        {"--coarse-hiz-side", &coarse_hiz_side,
-         "pass 1 tests first a coarse level of the first marks, in tiles of N pixels (a power of "
-         "two from 4 to 256; by default none)"},
-        {"--cull-parts", &cull_parts, "pass 1 in N dispatches, the coarse level built before each"},
-        {"--cull-streams", &cull_streams, "pass 1 reads from N places of the input at once"}})
-    app.add_option(
-           flag, *value,
-           std::string("Occlusion culling with a survivor list: ") + help + " (0: the default)")
-        ->capture_default_str();
+  app.add_option("--marked-runs-every", marked_runs_every,
+                 "Occlusion culling with a survivor list: the first pass marks one run of 8 "
+                 "particles in every N (0: the default)")
+      ->capture_default_str();
+  app.add_option("--cull-streams", cull_streams,
+                 "Occlusion culling with a survivor list: pass 1 reads from N places of the input "
+                 "at once (0: the default)")
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -128,8 +121,6 @@ int main(int argc, char** argv) {
     options.screen_bins = vki::parse_screen_bins(screen_bins);
     options.screen_bins_x = bins_x;
     options.marked_runs_every = marked_runs_every;
-    options.coarse_hiz_side = coarse_hiz_side;
-    options.cull_parts = cull_parts;
     options.cull_streams = cull_streams;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
@@ -181,8 +172,6 @@ int main(int argc, char** argv) {
         {"deferred_shading", deferred},
         {"screen_bins_x", bins_x},
         {"marked_runs_every", marked_runs_every},
-        {"coarse_hiz_side", coarse_hiz_side},
-        {"cull_parts", cull_parts},
         {"cull_streams", cull_streams},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
@@ -191,7 +180,6 @@ int main(int argc, char** argv) {
         {"pixels_batched", pixels_batched},
         {"in_view", counts.in_view()},
         {"occluded", counts.occluded},
-        {"occluded_coarse", counts.occluded_coarse},
         {"large_footprint", counts.large},
         {"splats", counts.splats},
         {"median_ms",

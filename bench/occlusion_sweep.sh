@@ -1,17 +1,13 @@
 #!/usr/bin/env bash
 # Occlusion culling's knobs on one scene, as one markdown table: input order (random, Morton)
 # x pass 1's streams (--cull-streams: 1 = input order, 0 = the default) x the first pass's
-# sample (--marked-runs-every) x the coarse level (--coarse-hiz-side: 0 = none, the default) x
-# pass 1's parts (--cull-parts), each row bench_render's medians. The rows the thirty-third and
-# thirty-fourth sessions could not run on a GPU (docs/performance.md, "Marks as pass 1 goes",
-# "A coarse level again"). The knobs act where the survivors are listed: on a GPU by default,
-# on a CPU device with SURVIVORS=list.
+# sample (--marked-runs-every), each row bench_render's medians. The rows the thirty-third
+# session could not run on a GPU (docs/performance.md, "Marks as pass 1 goes"). The knobs act
+# where the survivors are listed: on a GPU by default, on a CPU device with SURVIVORS=list.
 #
 #   bench/occlusion_sweep.sh [BUILD_DIR]   (default: build; env: PARTICLES=random:100000000
 #                                           SIZE=4096x4096 REPEAT=5 DEVICE=gpu SURVIVORS=auto
-#                                           ORDERS="input morton" STREAMS="1 0" EVERY="2 4 8"
-#                                           COARSE="0" PARTS="1")
-# The coarse level's own table: STREAMS=0 EVERY=4 COARSE="0 4 8 16" PARTS="1 4 8".
+#                                           ORDERS="input morton" STREAMS="1 0" EVERY="2 4 8")
 set -euo pipefail
 BUILD=${1:-build}
 BIN=$BUILD/bench/bench_render
@@ -23,35 +19,26 @@ SURVIVORS=${SURVIVORS:-auto}
 read -ra ORDERS <<< "${ORDERS:-input morton}"
 read -ra STREAMS <<< "${STREAMS:-1 0}"
 read -ra EVERY <<< "${EVERY:-2 4 8}"
-read -ra COARSE <<< "${COARSE:-0}"
-read -ra PARTS <<< "${PARTS:-1}"
 [[ -x $BIN ]] || { echo "occlusion_sweep: no $BIN (build bench_render first)" >&2; exit 2; }
 
-echo "| order | streams | runs marked first, one in | coarse tiles (px) | parts | render ms |" \
-  "first marks | cull | survivors | of which sort | occluded | of which coarse |"
-echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+echo "| order | streams | runs marked first, one in | render ms | first marks | cull |" \
+  "survivors | of which sort | occluded |"
+echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
 for order in "${ORDERS[@]}"; do
   for streams in "${STREAMS[@]}"; do
     for every in "${EVERY[@]}"; do
-      for coarse in "${COARSE[@]}"; do
-        for parts in "${PARTS[@]}"; do
-          json=$("$BIN" --device "$DEVICE" --particles "$PARTICLES" --size "$SIZE" \
-            --repeat "$REPEAT" --order "$order" --occlusion-culling on \
-            --occlusion-survivors "$SURVIVORS" --cull-streams "$streams" \
-            --marked-runs-every "$every" --coarse-hiz-side "$coarse" --cull-parts "$parts" |
-            tail -1)
-          python3 -c '
+      json=$("$BIN" --device "$DEVICE" --particles "$PARTICLES" --size "$SIZE" --repeat "$REPEAT" \
+        --order "$order" --occlusion-culling on --occlusion-survivors "$SURVIVORS" \
+        --cull-streams "$streams" --marked-runs-every "$every" | tail -1)
+      python3 -c '
 import json, sys
-d, order, streams, every, coarse, parts = json.loads(sys.argv[1]), *sys.argv[2:]
+d, order, streams, every = json.loads(sys.argv[1]), *sys.argv[2:]
 m = d["median_ms"]
 cells = [order, streams if streams != "0" else "default", every if every != "0" else "default",
-         coarse if coarse != "0" else "none", parts if parts != "0" else "default",
          "%.3f" % m["render"]] + ["%.2f" % m[k] for k in
          ("occluders", "occlusion_cull", "occlusion_survivors", "survivor_binning")]
-print("| " + " | ".join(cells + [str(d["occluded"]), str(d["occluded_coarse"])]) + " |")
-' "$json" "$order" "$streams" "$every" "$coarse" "$parts"
-        done
-      done
+print("| " + " | ".join(cells + [str(d["occluded"])]) + " |")
+' "$json" "$order" "$streams" "$every"
     done
   done
 done

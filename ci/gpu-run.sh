@@ -76,15 +76,12 @@ fi
 if [[ $stages == *" quick-render "* ]]; then
   # Occlusion culling at 6M @1024² and 100M @4096², the rows that decide first (a call is often
   # cut short): the default (culled, survivors listed on a GPU) and without it at both sizes,
-  # at 100M the coarse level in 4 parts beside it (off by default until measured), Morton order
-  # (a DEM code's cell order) with and without the coarse level, with ALT_BENCH its 100M default
-  # beside this build's, then Morton without culling, the workgroup gather, 16 bins across (the
-  # fourth session's fastest binning of this scene) and no bins. Each row at most 60 s.
+  # Morton order (a DEM code's cell order), with ALT_BENCH its 100M default beside this build's,
+  # then Morton without culling, the workgroup gather, 16 bins across (the fourth session's
+  # fastest binning of this scene) and no bins. Each row at most 60 s.
   s6="random:6000000 --size 1024x1024 --repeat 9" s1="random:100000000 --size 4096x4096 --repeat 5"
-  coarse="--coarse-hiz-side 16 --cull-parts 4"
-  rows=("$s6" "$s6 --occlusion-culling off" "$s1" "$s1 $coarse" "$s1 --occlusion-culling off"
-    "$s1 --order morton" "$s1 --order morton $coarse" alt
-    "$s1 --order morton --occlusion-culling off"
+  rows=("$s6" "$s6 --occlusion-culling off" "$s1" "$s1 --occlusion-culling off"
+    "$s1 --order morton" alt "$s1 --order morton --occlusion-culling off"
     "$s6 --occlusion-survivors workgroup" "$s1 --occlusion-survivors workgroup"
     "$s1 --screen-bins-x 16" "$s1 --screen-bins off")
   for round in $(seq "${ROUNDS:-2}"); do

@@ -41,8 +41,8 @@ std::string encode_report(const RankReport& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.counts.input << ' ' << r.counts.skipped << ' ' << r.counts.culled << ' ' << r.counts.large
-    << ' ' << r.counts.splats << ' ' << r.counts.occluded << ' ' << r.counts.occluded_coarse << ' '
-    << r.render_ms << ' ' << r.composite_ms << ' ' << r.bytes_sent << ' ' << r.bytes_received;
+    << ' ' << r.counts.splats << ' ' << r.counts.occluded << ' ' << r.render_ms << ' '
+    << r.composite_ms << ' ' << r.bytes_sent << ' ' << r.bytes_received;
   return s.str();
 }
 
@@ -50,8 +50,7 @@ RankReport decode_report(const std::string& text) {
   RankReport r;
   std::istringstream s(text);
   s >> r.counts.input >> r.counts.skipped >> r.counts.culled >> r.counts.large >> r.counts.splats >>
-      r.counts.occluded >> r.counts.occluded_coarse >> r.render_ms >> r.composite_ms >>
-      r.bytes_sent >> r.bytes_received;
+      r.counts.occluded >> r.render_ms >> r.composite_ms >> r.bytes_sent >> r.bytes_received;
   VKI_REQUIRE(!s.fail(), Error, "malformed rank report '" << text << "'");
   return r;
 }
@@ -148,7 +147,6 @@ SortLastFrame render_loaded(Transport& transport, vk::Context& context,
     out.totals.large += c.large;
     out.totals.splats += c.splats;
     out.totals.occluded += c.occluded;
-    out.totals.occluded_coarse += c.occluded_coarse;
   }
   return out;
 }

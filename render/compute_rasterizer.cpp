@@ -24,28 +24,17 @@ static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256,
-                   kCoarseGroup = 256;
+constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
 // Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
 constexpr uint64_t kSurvivorGroups = 4096;
 
-// A level of occlusion culling's hiz (common/hiz.glsl), blocks of 2 x 2 tiles of `side` pixels:
-// its blocks across an image, and their bytes.
-uint32_t hiz_blocks_x(const FrameRequest& request, uint32_t side = glsl::kHizTileSide) {
-  return (request.width + 2 * side - 1) / (2 * side);
+// Occlusion culling's hiz blocks (common/hiz.glsl) across an image, and their bytes.
+uint32_t hiz_blocks_x(const FrameRequest& request) {
+  return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
 }
-uint64_t hiz_level_bytes(const FrameRequest& request, uint32_t side) {
-  const uint64_t down = (request.height + 2 * side - 1) / (2 * side);
-  return uint64_t{hiz_blocks_x(request, side)} * down * 4 * sizeof(uint32_t);
-}
-// The marks, then their coarse level where there is one (a shift of 0: none).
-uint64_t hiz_bytes(const FrameRequest& request, uint32_t coarse_shift) {
-  return hiz_level_bytes(request, glsl::kHizTileSide) +
-         (coarse_shift ? hiz_level_bytes(request, 1u << coarse_shift) : 0);
-}
-uint64_t hiz_coarse_tiles(const FrameRequest& request, uint32_t coarse_shift) {
-  const uint32_t side = 1u << coarse_shift;
-  return uint64_t{(request.width + side - 1) / side} * ((request.height + side - 1) / side);
+uint64_t hiz_bytes(const FrameRequest& request) {
+  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
+  return uint64_t{hiz_blocks_x(request)} * down * 4 * sizeof(uint32_t);
 }
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
@@ -121,14 +110,6 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   VKI_REQUIRE(
       options.marked_runs_every <= kMostMarkedRunsEvery, UsageError,
       "marked runs every " << options.marked_runs_every << ": at most " << kMostMarkedRunsEvery);
-  const uint32_t coarse = options.coarse_hiz_side;
-  VKI_REQUIRE(coarse == 0 || (coarse >= glsl::kHizBlockSide && coarse <= kMostCoarseHizSide &&
-                              (coarse & (coarse - 1)) == 0),
-              UsageError,
-              "coarse hiz side " << coarse << ": expected a power of two from "
-                                 << glsl::kHizBlockSide << " to " << kMostCoarseHizSide);
-  VKI_REQUIRE(options.cull_parts <= kMostCullParts, UsageError,
-              "cull parts " << options.cull_parts << ": at most " << kMostCullParts);
   VKI_REQUIRE(options.cull_streams <= kMostCullStreams, UsageError,
               "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
   if (options.renderer == Renderer::Graphics)
@@ -143,19 +124,16 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     const bool list = survivors == OcclusionSurvivors::List ||
                       survivors == OcclusionSurvivors::Binned ||
                       (survivors == OcclusionSurvivors::Auto && !cpu_device);
-    if (list) {
-      marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
-      cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
-      cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
-      if (const uint32_t side = coarse ? coarse : kCoarseHizSide; side != 0) {
-        coarse_shift_ = static_cast<uint32_t>(std::countr_zero(side));
-        coarse_pass_ = &context.pipeline(shaders::hiz_coarse(), sizeof(uint64_t));
-      }
-    }
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), pass1_constants());
-    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), pass1_constants());
+    if (list) {
+      marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
+      cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
+    }
+    std::vector<uint32_t> marks = pass1_constants();
+    marks.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5
+    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), marks);
     if (list)
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -171,13 +149,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
 
 std::vector<uint32_t> ComputeRasterizer::pass1_constants(bool pixels_batched) const {
   const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  return {!deferred_,
-          options_.early_depth_test,
-          0,
-          pixels_batched ? kBatchedPixels : 1,
-          cpu_device,
-          marked_runs_every_,
-          coarse_pass_ != nullptr};
+  return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1,
+          cpu_device};
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -236,7 +209,7 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
   if (!occluded_pass_) return 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
-  return hiz_bytes(request, coarse_shift_) + list + order;
+  return hiz_bytes(request) + list + order;
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -286,8 +259,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
   // The hiz marks hold over the whole frame, since keys only decrease: each chunk's cull behind
   // those of the chunks before and its own.
-  if (occlusion)
-    vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request, coarse_shift_), 0xffffffffu);
+  if (occlusion) vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request), 0xffffffffu);
   for (size_t c = 0; c < chunks_.size(); ++c) {
     if (c > 0)
       vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
@@ -315,7 +287,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, request, params, c, passes, timestamps);
+      record_small_pass(cb, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -323,67 +295,31 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
   keys_written_barrier(cb, raster_stages);
 }
 
-// Pass 1 with a survivor list: its workgroups along each stream (rasterize_occluded_list.comp),
-// and the first of them part k reads and how many.
-uint64_t ComputeRasterizer::stream_groups(uint64_t count) const {
-  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
-  return (groups + cull_streams_ - 1) / cull_streams_;
-}
-std::pair<uint64_t, uint64_t> ComputeRasterizer::cull_part(uint64_t along, uint32_t k) const {
-  const uint64_t first = k * along / cull_parts_;
-  return {first, (k + 1) * along / cull_parts_ - first};
-}
-// The RasterParams slot of part k of chunk `chunk`'s pass 1 with a survivor list, after the
-// chunks' and their survivor lists'.
-size_t ComputeRasterizer::part_slot(size_t chunk, uint32_t k) const {
-  return 2 * chunks_.size() + chunk * cull_parts_ + k;
-}
-
-// The coarse level of the hiz marks so far, where pass 1 tests one (hiz_coarse.comp), ready for
-// the pass after it.
-void ComputeRasterizer::record_coarse_level(VkCommandBuffer cb, const FrameRequest& request,
-                                            uint64_t params) {
-  if (!coarse_pass_) return;
-  const vk::Grid grid =
-      vk::grid_for((hiz_coarse_tiles(request, coarse_shift_) + kCoarseGroup - 1) / kCoarseGroup,
-                   context_.info().max_compute_work_group_count[0]);
-  coarse_pass_->dispatch(cb, &params, grid.x, grid.y);
-  vk::compute_to_compute_barrier(cb);
-}
-
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
-// them (rasterize_occluded_list.comp, after the first marks' coarse level, then its survivors,
-// binned or not, from a second slot; or rasterize_occluded.comp).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
-                                          uint64_t params, size_t chunk, const PassChoice& passes,
-                                          vk::Timestamps& timestamps) {
+// them (rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot; or
+// rasterize_occluded.comp).
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
+                                          const PassChoice& passes, vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
+  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
     const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
     const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
-    // In cull_parts_ dispatches, each as many workgroups along every stream as its RasterParams
-    // slot says (rasterize_occluded_list.comp; one stream and one part, the chunk's own slot,
-    // where it has none), each after the coarse level summed up the marks so far.
-    const uint64_t along = stream_groups(count);
-    for (uint32_t k = 0; k < cull_parts_; ++k) {
-      vk::compute_to_compute_barrier(cb);
-      record_coarse_level(cb, request, params);
-      if (k == 0) timestamps.write(cb, chunk_stamp(chunk, kCullStart));
-      const uint64_t part_params =
-          survivors_pass_ ? params_.address() + part_slot(chunk, k) * sizeof(glsl::RasterParams)
-                          : params;
-      const vk::Grid streamed =
-          vk::grid_for(cull_part(along, k).second * cull_streams_, max_groups);
-      pass1(*occluded_pass_, passes).dispatch(cb, &part_params, streamed.x, streamed.y);
-    }
+    vk::compute_to_compute_barrier(cb);
+    timestamps.write(cb, chunk_stamp(chunk, kCullStart));
+    // As many workgroups as the list pass's streams hold (rasterize_occluded_list.comp; one
+    // stream where it has none).
+    const vk::Grid streamed =
+        vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
+    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
-    const vk::Grid grid = vk::grid_for((count + kSmallGroup - 1) / kSmallGroup, max_groups);
+    const vk::Grid grid = vk::grid_for(groups, max_groups);
     pass1(small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
   }
   if (occlusion && survivors_pass_) {
@@ -457,13 +393,8 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
     p.cull_streams = cull_streams_;
-    vk::reserve(context_, hiz_, hiz_bytes(request, coarse_shift_), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
-    if (coarse_pass_) {
-      p.hiz_coarse = p.hiz + hiz_level_bytes(request, glsl::kHizTileSide);
-      p.coarse_shift = coarse_shift_;
-      p.coarse_blocks_x = hiz_blocks_x(request, 1u << coarse_shift_);
-    }
     if (survivors_pass_) {
       vk::reserve(context_, survivors_, survivor_list_bytes(largest_chunk_),
                   vk::MemoryIntent::DeviceLocal);
@@ -487,9 +418,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   frame.pixels_batched = pixels_batched;
   if (payload == Payload::Color) frame.deferred_shading = deferred;
   // A slot per chunk (what shade.comp and the large pass read), then with occlusion culling on
-  // GPUs each chunk's survivor list's, and each part of its pass 1.
+  // GPUs each chunk's survivor list's.
   const size_t chunks = chunks_.size();
-  const size_t slots_per_chunk = occlusion && survivors_pass_ ? 2 + cull_parts_ : 1;
+  const size_t slots_per_chunk = occlusion && survivors_pass_ ? 2 : 1;
   vk::reserve(context_, params_, slots_per_chunk * chunks * sizeof p, vk::MemoryIntent::Upload);
   for (size_t c = 0; c < chunks; ++c) {
     const Chunk& chunk = chunks_[c];
@@ -502,13 +433,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
     p.occlusion_pass = occlusion ? glsl::kOcclusionCulled : glsl::kOcclusionAll;
     std::memcpy(slots + c * sizeof p, &p, sizeof p);
-    for (uint32_t k = 0; occlusion && survivors_pass_ && k < cull_parts_; ++k) {
-      glsl::RasterParams part = p;
-      const auto [first, alongs] = cull_part(stream_groups(chunk.count), k);
-      part.cull_first_along = static_cast<uint32_t>(first);
-      part.cull_alongs = static_cast<uint32_t>(alongs);
-      std::memcpy(slots + part_slot(c, k) * sizeof p, &part, sizeof p);
-    }
     if (occlusion && survivors_pass_) {
       // The survivor list's passes: its sort into screen bins, and its drawing, in the binned
       // order or in the list's own.
@@ -569,14 +493,12 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     counters.large += c.large;
     counters.splats += c.splats;
     counters.occluded += c.occluded;
-    counters.occluded_coarse += c.occluded_coarse;
   }
   frame.counts.skipped = counters.skipped;
   frame.counts.culled = counters.culled;
   frame.counts.large = counters.large;
   frame.counts.splats = counters.splats;
   frame.counts.occluded = counters.occluded;
-  frame.counts.occluded_coarse = counters.occluded_coarse;
 }
 
 void ComputeRasterizer::resolve(const FrameRequest& request, Frame& frame, Readback rgba) {

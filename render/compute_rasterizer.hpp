@@ -92,22 +92,17 @@ class ComputeRasterizer {
     bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
-  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
-                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
+                         const PassChoice& passes, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
                           const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
-  uint64_t stream_groups(uint64_t count) const;
-  std::pair<uint64_t, uint64_t> cull_part(uint64_t along, uint32_t k) const;
-  size_t part_slot(size_t chunk, uint32_t k) const;
-  void record_coarse_level(VkCommandBuffer cb, const FrameRequest& request, uint64_t params);
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
-  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap,
-  // kMarkedRunsEvery (occluders.comp), kCoarseHiz (common/hiz.glsl); a shader without one of
-  // them ignores it.
+  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap
+  // (common/hiz.glsl).
   std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const;
   // One of pass 1's pipelines as a frame runs it: `pass` itself (each pixel in turn), or the
   // same shader batching pixels, created on first use.
@@ -116,19 +111,13 @@ class ComputeRasterizer {
   vk::Context& context_;
   RasterOptions options_;
   bool deferred_;  // colour frames: pass 1 writes index keys, shade.comp shades them
-  // Occlusion culling's sample (shaders/occluders.comp) and coarse level, where pass 1 tests one
-  // (shaders/hiz_coarse.comp): tiles of 1 << coarse_shift_ pixels. Before the pipelines, whose
-  // constants (pass1_constants) they are.
-  uint32_t marked_runs_every_ = 1;
-  const vk::ComputePipeline* coarse_pass_ = nullptr;
-  uint32_t coarse_shift_ = 0;
   const vk::ComputePipeline &small_pass_, &large_pass_, &shade_pass_, &decode_pass_;
   const vk::ComputePipeline &bin_count_pass_, &bin_scan_pass_, &bin_scatter_pass_;
   const vk::ComputePipeline* tile_pass_ = nullptr;       // where the device has what it needs
   const vk::ComputePipeline* occluders_pass_ = nullptr;  // where occlusion culling may run
   const vk::ComputePipeline* occluded_pass_ = nullptr;
-  uint32_t cull_streams_ = 1;  // occluded_pass_'s (rasterize_occluded_list.comp)
-  uint32_t cull_parts_ = 1;    // and its dispatches, the coarse level built before each
+  uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
+  uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;

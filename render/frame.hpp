@@ -29,7 +29,6 @@ struct FrameCounts {
   uint64_t large = 0;     // drawn by the large-footprint pass
   uint64_t splats = 0;    // drawn as one-pixel splats (fast quality)
   uint64_t occluded = 0;  // in view, skipped behind occlusion culling's hiz marks (not drawn)
-  uint64_t occluded_coarse = 0;  // of those, behind pass 1's coarse level of them (GPUs)
   uint64_t in_view() const { return input - skipped - culled; }
 };
 

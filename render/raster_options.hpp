@@ -84,21 +84,13 @@ struct RasterOptions {
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
   // Where occlusion culling lists its survivors, the marks of its first pass come from one run
-  // of 8 particles in every marked_runs_every (shaders/occluders.comp), pass 1 may test a coarse
-  // level of them first, in tiles of coarse_hiz_side pixels (a power of two from 4 to
-  // kMostCoarseHizSide; shaders/hiz_coarse.comp), built again from the marks so far between
-  // its cull_parts dispatches, and reads from cull_streams places of the input at once
-  // (rasterize_occluded_list.comp), each part a range along every stream; 0: kMarkedRunsEvery,
-  // kCoarseHizSide, kCullParts, kCullStreams. kCoarseHizSide 0 is no coarse level: on lavapipe
-  // it made the list's cull pass 1.6x slower, and it has not yet run on a GPU
-  // (docs/performance.md, "A coarse level again").
+  // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
+  // cull_streams places of the input at once (rasterize_occluded_list.comp); 0: kMarkedRunsEvery,
+  // kCullStreams.
   uint32_t marked_runs_every = 0;
-  uint32_t coarse_hiz_side = 0;
-  uint32_t cull_parts = 0;
   uint32_t cull_streams = 0;
 };
-constexpr uint32_t kMarkedRunsEvery = 4, kCoarseHizSide = 0, kCullParts = 1, kCullStreams = 64;
-constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCoarseHizSide = 256, kMostCullParts = 64,
-                   kMostCullStreams = 1u << 16;
+constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64;
+constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 16;
 
 }  // namespace vki

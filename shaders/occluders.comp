@@ -13,7 +13,7 @@ layout(local_size_x = 128) in;
 
 #include "common/hiz.glsl"
 
-layout(constant_id = 5) const uint kMarkedRunsEvery = 1u;  // id 6 is common/hiz.glsl's
+layout(constant_id = 5) const uint kMarkedRunsEvery = 1u;
 
 void main() {
   RasterParams p = pc.params;

@@ -22,18 +22,16 @@ void main() {
   // cull_streams places spread over the input, each walked in order, so that in input sorted in
   // space (cell order) the spheres drawn at one time are spread over the scene too, and
   // each finds the marks of those before it in front (raster_params.glsl).
-  // This dispatch reads cull_alongs workgroups along each, from cull_first_along (the coarse
-  // level is built again between them). A grid split over two dimensions (vk::grid_for) may
-  // hold more workgroups than that: those past them have no particles.
+  // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
+  // those past them have no particles.
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   uint stream_groups = ((p.count + 127u) / 128u + p.cull_streams - 1u) / p.cull_streams;
-  uint along = p.cull_first_along + group / p.cull_streams;
+  uint along = group / p.cull_streams;
   uint thread = ((group % p.cull_streams) * stream_groups + along) * 128u + gl_LocalInvocationID.x;
   if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
   begin_group_counts();
   Footprint f;
-  bool in_range = group / p.cull_streams < p.cull_alongs && along < stream_groups;
-  bool draw = classify_particle(thread, in_range && thread < p.count, f);
+  bool draw = classify_particle(thread, along < stream_groups && thread < p.count, f);
   bool listed = draw && !f.large;
   // The workgroup's footprints take one run of slots: each subgroup its part of it (a shared
   // atomic), the workgroup the run (one atomic on the list's count).

@@ -22,8 +22,7 @@ void main() {
   uint hidden = 0u;
   for (uint slot = thread; slot < listed; slot += lanes) {
     Footprint f = load_survivor(p.order != 0ul ? Order(p.order).v[slot] : slot);
-    bool coarse;  // never: the coarse level is not tested here (it would cull none of these)
-    if (occluded(f.c, f.radius, f.box, coarse)) {
+    if (occluded(f.c, f.radius, f.box)) {
       ++hidden;
     } else {
       draw_footprint(f);

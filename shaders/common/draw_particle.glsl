@@ -24,28 +24,27 @@ layout(constant_id = 3) const uint kPixelBatch = 1u;
 
 #ifdef VKI_GROUP_COUNTERS
 // A shader defining VKI_GROUP_COUNTERS sums its workgroup's counts here (skipped, culled, large,
-// splats, occluded, of those by the coarse level), between begin_group_counts() and
-// flush_group_counts(), which adds them to the counters once: where nearly every subgroup has
-// something to count (the occluded of the rest pass), a global atomic per subgroup measured 0.7 ms
-// of the rest pass's 3.9 at 100M (docs/performance.md).
-shared uint group_counts[6];
+// splats, occluded), between begin_group_counts() and flush_group_counts(), which adds them to
+// the counters once: where nearly every subgroup has something to count (the occluded of the
+// rest pass), a global atomic per subgroup measured 0.7 ms of the rest pass's 3.9 at 100M
+// (docs/performance.md).
+shared uint group_counts[5];
 #endif
 
 // Adds the counts that are not zero to `counters`.
 void add_counts(RasterCounters counters, uint skipped, uint culled, uint larges, uint splats,
-                uint hiddens, uint coarses) {
+                uint hiddens) {
   if (skipped > 0u) atomicAdd(counters.skipped, skipped);
   if (culled > 0u) atomicAdd(counters.culled, culled);
   if (larges > 0u) atomicAdd(counters.large, larges);
   if (splats > 0u) atomicAdd(counters.splats, splats);
   if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
-  if (coarses > 0u) atomicAdd(counters.occluded_coarse, coarses);
 }
 
 #ifdef VKI_GROUP_COUNTERS
 // Both in uniform control flow: the first and the last thing the workgroup does.
 void begin_group_counts() {
-  if (gl_LocalInvocationID.x < 6u) group_counts[gl_LocalInvocationID.x] = 0u;
+  if (gl_LocalInvocationID.x < 5u) group_counts[gl_LocalInvocationID.x] = 0u;
   barrier();
 }
 
@@ -53,7 +52,7 @@ void flush_group_counts() {
   barrier();
   if (gl_LocalInvocationID.x == 0u) {
     add_counts(counter_slot(gl_WorkGroupID.x), group_counts[0], group_counts[1], group_counts[2],
-               group_counts[3], group_counts[4], group_counts[5]);
+               group_counts[3], group_counts[4]);
   }
 }
 #endif
@@ -78,9 +77,8 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   }
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
-  bool coarse = false;
   bool hidden = p.occlusion_pass == kOcclusionCulled && drawn && !splat_done && !large &&
-                occluded(c, sphere.w, box, coarse);
+                occluded(c, sphere.w, box);
 
   // Count per subgroup, one atomic each (global, or in group_counts), while control flow is
   // still uniform.
@@ -89,7 +87,6 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   uint larges = subgroupBallotBitCount(subgroupBallot(large));
   uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
   uint hiddens = subgroupBallotBitCount(subgroupBallot(hidden));
-  uint coarses = subgroupBallotBitCount(subgroupBallot(coarse));
 #ifdef VKI_GROUP_COUNTERS
   if (subgroupElect()) {
     if (skipped > 0u) atomicAdd(group_counts[0], skipped);
@@ -97,12 +94,11 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
     if (larges > 0u) atomicAdd(group_counts[2], larges);
     if (splats > 0u) atomicAdd(group_counts[3], splats);
     if (hiddens > 0u) atomicAdd(group_counts[4], hiddens);
-    if (coarses > 0u) atomicAdd(group_counts[5], coarses);
   }
 #else
   if (subgroupElect()) {
     add_counts(counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID), skipped, culled,
-               larges, splats, hiddens, coarses);
+               larges, splats, hiddens);
   }
 #endif
   f = Footprint(index, sphere.w, c, box, large);

@@ -3,8 +3,7 @@
 // 2 x 2 tiles share one uvec4 (a block, kHizBlockSide pixels square), the blocks row-major: a
 // sphere's test reads the blocks its box touches, one 16-byte load each, mostly four. Loads, not
 // bytes, bound the test (docs/performance.md): row-major tiles took as many loads for a quarter
-// of the marks. Where asked for, pass 1 on GPUs tests a coarse level of the first marks before
-// them (hiz_coarse.comp), in blocks the same way, of bigger tiles: a box mostly within one block.
+// of the marks.
 #ifndef VKI_HIZ_GLSL
 #define VKI_HIZ_GLSL
 
@@ -18,22 +17,17 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HizMarks { u
 // which an H100 measured 1.11x faster for the marks in input order, and more where neighbouring
 // threads mark the same tiles (docs/performance.md). Id 4: the pass-1 constants hold 0 to 3.
 layout(constant_id = 4) const bool kMarksBySwap = false;
-// True in pass 1 with a survivor list where it has a coarse level (RasterOptions::coarse_hiz_side):
-// a constant, since on a CPU device even a branch not taken costs (lavapipe: either cull pass 1.4x
-// slower), and on a GPU its registers would count.
-layout(constant_id = 6) const bool kCoarseHiz = false;
 
-// The word of tile `tile` in a level of blocks_x blocks across (the marks', or the coarse
-// level's): its block's, then x fastest within the block.
-uint hiz_word(uint blocks_x, uvec2 tile) {
+// The word of tile `tile` in the hiz: its block's, then x fastest within the block.
+uint hiz_word(uvec2 tile) {
   uvec2 block = tile >> 1u;
-  return (block.y * blocks_x + block.x) * 4u + (tile.y & 1u) * 2u + (tile.x & 1u);
+  return (block.y * pc.params.hiz_blocks_x + block.x) * 4u + (tile.y & 1u) * 2u + (tile.x & 1u);
 }
 
 // Lowers hiz tile `tile` to `mark`, unless it is as low already.
 void lower_tile(uvec2 tile, uint mark) {
   HizMarks hiz = HizMarks(pc.params.hiz);
-  uint word = hiz_word(pc.params.hiz_blocks_x, tile), seen = hiz.v[word];
+  uint word = hiz_word(tile), seen = hiz.v[word];
   if (!kMarksBySwap) {
     if (mark < seen) atomicMin(hiz.v[word], mark);
     return;
@@ -53,11 +47,10 @@ bool hiz_holds(float len, float r) {
   return gap >= 0.01 * len && finite(gap);
 }
 
-// The farthest mark of block `block` of a level (`level`, blocks_x blocks across) among its
-// tiles in [first, last], the tiles of a box the block overlaps (so its tile column 0 is never
-// past `last`, nor column 1 before `first`).
-uint farthest_mark(uint64_t level, uint blocks_x, uvec2 block, uvec2 first, uvec2 last) {
-  uvec4 marks = HizBlocks(level).b[block.y * blocks_x + block.x];
+// The farthest mark of block `block` among its tiles in [first, last], the tiles of a box the
+// block overlaps (so its tile column 0 is never past `last`, nor column 1 before `first`).
+uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
+  uvec4 marks = HizBlocks(pc.params.hiz).b[block.y * pc.params.hiz_blocks_x + block.x];
   uvec2 tile = block * 2u;
   bvec2 col = bvec2(tile.x >= first.x, tile.x + 1u <= last.x);
   bvec2 row = bvec2(tile.y >= first.y, tile.y + 1u <= last.y);
@@ -66,51 +59,31 @@ uint farthest_mark(uint64_t level, uint blocks_x, uvec2 block, uvec2 first, uvec
   return max(max(kept.x, kept.y), max(kept.z, kept.w));
 }
 
-// Whether depth bits `nearest` lie beyond the marks of every tile in [first, last] of a level:
-// false where they span more than 3 x 3 blocks. Most boxes lie within 2 x 2 blocks: the loads of
-// those the box touches go out together.
-bool beyond_marks(uint64_t level, uint blocks_x, uvec2 first, uvec2 last, uint nearest) {
-  uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
-  if (any(greaterThan(span, uvec2(2u)))) return false;
-  if (all(lessThanEqual(span, uvec2(1u)))) {
-    uint farthest =
-        max(max(farthest_mark(level, blocks_x, top_left, first, last),
-                farthest_mark(level, blocks_x, uvec2(bottom_right.x, top_left.y), first, last)),
-            max(farthest_mark(level, blocks_x, uvec2(top_left.x, bottom_right.y), first, last),
-                farthest_mark(level, blocks_x, bottom_right, first, last)));
-    return farthest < nearest;
-  }
-  for (uint k = 0u; k < 9u; ++k)
-    if (farthest_mark(level, blocks_x, top_left + min(uvec2(k % 3u, k / 3u), span), first, last) >=
-        nearest)
-      return false;
-  return true;
-}
-
 // Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
 // pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
 // cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
 // computes is at least that, less rounding of a few ulps, and the margin below is far wider.
 // Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
-// they are. Where kCoarseHiz, the tiles of the coarse level (hiz_coarse) are tested first
-// (`coarse` then says it culled the sphere): each holds the farthest first mark within it, which
-// later marks only lower, so it culls only what the marks would, with fewer loads from a
-// smaller table.
-bool occluded(vec3 c, float r, ivec4 box, out bool coarse) {
-  RasterParams p = pc.params;
-  coarse = false;
+// they are.
+bool occluded(vec3 c, float r, ivec4 box) {
   float len = length(c);
   if (!hiz_holds(len, r)) return false;
   uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
-  uvec2 first = uvec2(box.xy), last = uvec2(box.zw);
-  // Only boxes the marks' test takes (within 3 x 3 of their blocks) go to the coarse level.
-  if (kCoarseHiz && p.hiz_coarse != 0ul &&
-      all(lessThanEqual(last / kHizBlockSide - first / kHizBlockSide, uvec2(2u)))) {
-    coarse = beyond_marks(p.hiz_coarse, p.coarse_blocks_x, first >> p.coarse_shift,
-                          last >> p.coarse_shift, nearest);
-    if (coarse) return true;
+  uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
+  uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
+  if (any(greaterThan(span, uvec2(2u)))) return false;
+  // Most boxes lie within 2 x 2 blocks: their four loads go out together.
+  if (all(lessThanEqual(span, uvec2(1u)))) {
+    uint farthest = max(max(farthest_mark(top_left, first, last),
+                            farthest_mark(uvec2(bottom_right.x, top_left.y), first, last)),
+                        max(farthest_mark(uvec2(top_left.x, bottom_right.y), first, last),
+                            farthest_mark(bottom_right, first, last)));
+    return farthest < nearest;
   }
-  return beyond_marks(p.hiz, p.hiz_blocks_x, first / kHizTileSide, last / kHizTileSide, nearest);
+  for (uint k = 0u; k < 9u; ++k)
+    if (farthest_mark(top_left + min(uvec2(k % 3u, k / 3u), span), first, last) >= nearest)
+      return false;
+  return true;
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a

@@ -57,14 +57,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint cull_streams;         // places pass 1 with a survivor list reads from at once, >= 1
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
-  uint64_t hiz_coarse;       // pass 1 on GPUs: the coarse level of the first marks, uvec4 per
-                             // block (common/hiz.glsl), or 0
-  uint coarse_shift;         // its tiles are 1 << coarse_shift pixels across
-  uint coarse_blocks_x;      // its blocks across the image
-  uint cull_first_along;     // pass 1 with a survivor list: the workgroups along every stream
-  uint cull_alongs;          // that this dispatch reads, from the first, and how many
 };
-const uint kRasterParamsBytes = 288u;
+const uint kRasterParamsBytes = 264u;
 
 // Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
 // (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile
@@ -77,12 +71,11 @@ const uint kRasterParamsBytes = 288u;
 // beside drawing ones. On a CPU device occluders.comp first marks every particle, and
 // rasterize_occluded.comp gathers each workgroup's survivors in shared memory for its first
 // threads to draw. On a GPU, whose idle subgroups would leave too few to hide the key reads'
-// latency, occluders.comp marks a sample (which hiz_coarse.comp may sum up in a coarse level
-// that pass 1 tests first), rasterize_occluded_list.comp marks each sphere it keeps and lists
-// it, and rasterize_survivors.comp tests the list again, now against every mark of the chunk,
-// and draws it with every subgroup full; where the key image exceeds the cache, after the
-// binning passes sorted the list into screen bins (common/screen_bins.glsl). Marking as pass 1
-// goes reads the spheres once where marking every particle first read them twice.
+// latency, occluders.comp marks a sample, rasterize_occluded_list.comp marks each sphere it
+// keeps and lists it, and rasterize_survivors.comp tests the list again, now against every mark
+// of the chunk, and draws it with every subgroup full; where the key image exceeds the cache,
+// after the binning passes sorted the list into screen bins (common/screen_bins.glsl). Marking
+// as pass 1 goes reads the spheres once where marking every particle first read them twice.
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;
@@ -96,13 +89,12 @@ struct RasterCounters {
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer RasterCounters {
 #endif
-  uint skipped;          // non-finite position or radius not positive and finite
-  uint culled;           // behind the eye, containing the eye, or outside the image
-  uint large;            // footprints sent to the large pass
-  uint splats;           // drawn as one-pixel splats (fast quality)
-  uint occluded;         // in view, behind the hiz marks of occlusion culling (kOcclusionCulled)
-  uint occluded_coarse;  // of those, behind pass 1's coarse level (common/hiz.glsl)
-  uint pad[2];
+  uint skipped;   // non-finite position or radius not positive and finite
+  uint culled;    // behind the eye, containing the eye, or outside the image
+  uint large;     // footprints sent to the large pass
+  uint splats;    // drawn as one-pixel splats (fast quality)
+  uint occluded;  // in view, behind the hiz marks of occlusion culling (kOcclusionCulled)
+  uint pad[3];
 };
 const uint kRasterCountersBytes = 32u;
 

@@ -112,26 +112,15 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingDropsWhatABigSphereHides) {
   r.width = r.height = 256;
   r.camera = {{0, 0, 30}, {0, 0, 0}, {0, 1, 0}, 40};
   r.want_ids = true;
-  // The list's coarse level: of 4-pixel tiles, inside the big sphere's marks, which the first
-  // pass makes (its sample holds particle 0), it culls some of the spheres behind; of 16-pixel
-  // tiles, wider than that sphere's inner disk (11.6 pixels), none.
-  for (auto [survivors, coarse_side] : {std::pair{OcclusionSurvivors::Workgroup, 0u},
-                                        {OcclusionSurvivors::List, 4u},
-                                        {OcclusionSurvivors::List, 16u}}) {
-    SCOPED_TRACE(testing::Message() << int(survivors) << " " << coarse_side);
+  for (OcclusionSurvivors survivors : {OcclusionSurvivors::Workgroup, OcclusionSurvivors::List}) {
+    SCOPED_TRACE(int(survivors));
     RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
-                        .occlusion_survivors = survivors,
-                        .coarse_hiz_side = coarse_side};
+                        .occlusion_survivors = survivors};
     RasterOptions off = on;
     off.occlusion_culling = OcclusionCulling::Off;
     const Frame culled = ComputeRasterizer(context(), on).render(p, r);
     EXPECT_EQ(culled.counts.in_view(), p.size());
     EXPECT_EQ(culled.counts.occluded, uint64_t{behind});
-    if (coarse_side == 4u) {
-      EXPECT_GT(culled.counts.occluded_coarse, 0u);
-    } else {
-      EXPECT_EQ(culled.counts.occluded_coarse, 0u);
-    }
     expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
   }
 }
@@ -179,22 +168,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
        .marked_runs_every = 1000,
-       .cull_parts = 1,
        .cull_streams = 7},
-      // In more parts than pass 1 has workgroups along a stream (most read nothing), the coarse
-      // level built before each.
-      {.screen_bins = ScreenBins::Off,
-       .occlusion_survivors = OcclusionSurvivors::List,
-       .coarse_hiz_side = 8,
-       .cull_parts = kMostCullParts},
-      // Its coarse level, of the smallest and the largest tiles, from every particle's marks.
-      {.screen_bins = ScreenBins::Off,
-       .occlusion_survivors = OcclusionSurvivors::List,
-       .marked_runs_every = 1,
-       .coarse_hiz_side = 4},
-      {.screen_bins = ScreenBins::Off,
-       .occlusion_survivors = OcclusionSurvivors::List,
-       .coarse_hiz_side = kMostCoarseHizSide},
       // The list sorted into screen bins: alone, and beside the particles' own binned order in
       // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
@@ -220,10 +194,6 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       expect_same_frame(culled, all);
       EXPECT_EQ(culled.counts.splats, all.counts.splats);
       EXPECT_EQ(all.counts.occluded, 0u);
-      EXPECT_LE(culled.counts.occluded_coarse, culled.counts.occluded);
-      if (on.occlusion_survivors == OcclusionSurvivors::Workgroup) {
-        EXPECT_EQ(culled.counts.occluded_coarse, 0u);  // no coarse level there
-      }
       if (quality == Quality::Exact) {
         EXPECT_GT(culled.counts.occluded, p.size() / 4);
       }
@@ -257,9 +227,6 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(ComputeRasterizer(context(), {.marked_runs_every = kMostMarkedRunsEvery + 1}),
                UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
-  EXPECT_THROW(ComputeRasterizer(context(), {.cull_parts = kMostCullParts + 1}), UsageError);
-  for (uint32_t side : {1u, 2u, 12u, 2 * kMostCoarseHizSide})
-    EXPECT_THROW(ComputeRasterizer(context(), {.coarse_hiz_side = side}), UsageError) << side;
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
@@ -285,11 +252,10 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_EQ(parse_occlusion_survivors("binned"), OcclusionSurvivors::Binned);
 }
 
-// Pass 1 with a survivor list reads from cull_streams places of the input at once, in cull_parts
-// dispatches. Past the device's workgroups in one dimension the grid is split over two and may
-// hold more workgroups than the streams (here one more for 7 streams): those must read nothing,
-// so that every particle is tested, counted and drawn once; and so must parts that do not
-// divide the streams' workgroups.
+// Pass 1 with a survivor list reads from cull_streams places of the input at once. Past the
+// device's workgroups in one dimension the grid is split over two and may hold more workgroups
+// than the streams (here one more for 7 streams): those must read nothing, so that every
+// particle is tested, counted and drawn once.
 TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   // More workgroups than one dimension of a grid holds where that is small (lavapipe: 65535); a
   // GPU's 2^31 - 1 would be 2.7e11 particles, so there the grid stays in one dimension.
@@ -299,20 +265,14 @@ TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   const FrameRequest r = full_request(p, 40, 30, View::Iso);
   RasterOptions options = {.occlusion_culling = OcclusionCulling::On,
                            .occlusion_survivors = OcclusionSurvivors::List,
-                           .cull_parts = 1,
                            .cull_streams = 1};
   const Frame in_order = ComputeRasterizer(context(), options).render(p, r);
   EXPECT_GT(in_order.counts.occluded, p.size() / 4);
-  for (uint32_t parts : {1u, 3u}) {
-    SCOPED_TRACE(parts);
-    options.cull_parts = parts;
-    options.coarse_hiz_side = parts > 1 ? 8 : 0;  // built again between the parts
-    options.cull_streams = 7;
-    const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
-    expect_same_frame(streamed, in_order);
-    EXPECT_EQ(streamed.counts.culled, in_order.counts.culled);
-    EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
-  }
+  options.cull_streams = 7;
+  const Frame streamed = ComputeRasterizer(context(), options).render(p, r);
+  expect_same_frame(streamed, in_order);
+  EXPECT_EQ(streamed.counts.culled, in_order.counts.culled);
+  EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
 }
 
 }  // namespace
