@@ -15,6 +15,7 @@
 #include "io/particle_source.hpp"
 #include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
+#include "shaders/spirv.hpp"
 #include "util/exit_status.hpp"
 #include "util/parse.hpp"
 
@@ -24,6 +25,21 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+// The driver's statistics (registers, instructions) of every compute pipeline the context made,
+// where it captures them; null where the device reports none.
+nlohmann::json pipelines_json(vki::vk::Context& context) {
+  if (!context.pipeline_statistics_enabled()) return nullptr;
+  nlohmann::json pipelines = nlohmann::json::array();
+  for (const auto& [pipeline, specialization] : context.pipelines()) {
+    nlohmann::json statistics = nlohmann::json::object();
+    for (const vki::vk::PipelineStatistic& s : pipeline->statistics()) statistics[s.name] = s.value;
+    pipelines.push_back({{"shader", vki::shaders::name_of(pipeline->spirv())},
+                         {"specialization", specialization},
+                         {"statistics", statistics}});
+  }
+  return pipelines;
 }
 
 }  // namespace
@@ -99,6 +115,10 @@ int main(int argc, char** argv) {
   app.add_option("--splat-below", splat_below, "fast: splat radius threshold, pixels")
       ->capture_default_str();
   app.add_option("--shading", shading, "flat | lambert | phong")->capture_default_str();
+  bool pipeline_stats = false;
+  app.add_flag("--pipeline-stats", pipeline_stats,
+               "Adds \"pipelines\": the driver's statistics (registers, instructions) of each "
+               "compute pipeline the frames used, null where the device reports none");
   app.add_option("--view", view, "iso | front | top | side")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return vki::run_reporting_errors("bench_render", [&] {
@@ -114,7 +134,8 @@ int main(int argc, char** argv) {
     request.splat_below_px = splat_below;
     request.style.shading = vki::parse_shading(shading);
     request.style.color_by = vki::ColorBy::Scalar;
-    vki::vk::Context context(vki::vk::ContextOptions{device});
+    vki::vk::Context context(
+        vki::vk::ContextOptions{.device = device, .pipeline_statistics = pipeline_stats});
     vki::RasterOptions options;
     options.large_threshold = large_threshold;
     options.renderer = vki::parse_renderer(renderer);
@@ -195,6 +216,7 @@ int main(int argc, char** argv) {
           {"readback", median(readback)},
           {"total", median(total)}}},
     };
+    if (pipeline_stats) out["pipelines"] = pipelines_json(context);
     std::printf("%s\n", out.dump().c_str());
     return 0;
   });

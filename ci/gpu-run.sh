@@ -78,12 +78,13 @@ if [[ $stages == *" quick-render "* ]]; then
   # cut short): the default (culled, survivors listed on a GPU) and without it at both sizes,
   # Morton order (a DEM code's cell order), with ALT_BENCH its 100M default beside this build's,
   # then Morton without culling, the workgroup gather, 16 bins across (the fourth session's
-  # fastest binning of this scene) and no bins. Each row at most 60 s.
+  # fastest binning of this scene), no bins, and the default with the driver's statistics of
+  # each pipeline (registers: what limits the culling pass's occupancy). Each row at most 60 s.
   s6="random:6000000 --size 1024x1024 --repeat 9" s1="random:100000000 --size 4096x4096 --repeat 5"
   rows=("$s6" "$s6 --occlusion-culling off" "$s1" "$s1 --occlusion-culling off"
     "$s1 --order morton" alt "$s1 --order morton --occlusion-culling off"
     "$s6 --occlusion-survivors workgroup" "$s1 --occlusion-survivors workgroup"
-    "$s1 --screen-bins-x 16" "$s1 --screen-bins off")
+    "$s1 --screen-bins-x 16" "$s1 --screen-bins off" "$s1 --pipeline-stats")
   for round in $(seq "${ROUNDS:-2}"); do
     for row in "${rows[@]}"; do
       bench=$B/bench/bench_render tag=this

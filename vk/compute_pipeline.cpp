@@ -40,6 +40,8 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spi
                                          specialization.size_bytes(), specialization.data()};
     if (!specialization.empty()) info.stage.pSpecializationInfo = &constants;
     info.layout = layout_;
+    if (context.pipeline_statistics_enabled())
+      info.flags |= VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
     check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateComputePipelines");
   } catch (...) {
@@ -58,6 +60,59 @@ void ComputePipeline::release() {
   if (layout_) vkDestroyPipelineLayout(device, layout_, nullptr);
   pipeline_ = VK_NULL_HANDLE;
   layout_ = VK_NULL_HANDLE;
+}
+
+std::vector<PipelineStatistic> ComputePipeline::statistics() const {
+  if (!context_.pipeline_statistics_enabled()) return {};
+  VkDevice device = context_.device();
+  // Extension functions: the loader exports only the core ones.
+  auto properties = reinterpret_cast<PFN_vkGetPipelineExecutablePropertiesKHR>(
+      vkGetDeviceProcAddr(device, "vkGetPipelineExecutablePropertiesKHR"));
+  auto statistics = reinterpret_cast<PFN_vkGetPipelineExecutableStatisticsKHR>(
+      vkGetDeviceProcAddr(device, "vkGetPipelineExecutableStatisticsKHR"));
+  VKI_REQUIRE(properties && statistics, Error,
+              "the device enabled VK_KHR_pipeline_executable_properties without its functions");
+  auto pipeline_info = make<VkPipelineInfoKHR>(VK_STRUCTURE_TYPE_PIPELINE_INFO_KHR);
+  pipeline_info.pipeline = pipeline_;
+  uint32_t executables = 0;
+  check(properties(device, &pipeline_info, &executables, nullptr),
+        "vkGetPipelineExecutablePropertiesKHR");
+  std::vector<PipelineStatistic> out;
+  // A compute pipeline has one executable; were there more, each statistic would come once each.
+  for (uint32_t e = 0; e < executables; ++e) {
+    auto executable =
+        make<VkPipelineExecutableInfoKHR>(VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR);
+    executable.pipeline = pipeline_;
+    executable.executableIndex = e;
+    uint32_t count = 0;
+    check(statistics(device, &executable, &count, nullptr), "vkGetPipelineExecutableStatisticsKHR");
+    std::vector<VkPipelineExecutableStatisticKHR> stats(
+        count, make<VkPipelineExecutableStatisticKHR>(
+                   VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_STATISTIC_KHR));
+    check(statistics(device, &executable, &count, stats.data()),
+          "vkGetPipelineExecutableStatisticsKHR");
+    for (const auto& s : stats) {
+      double value = 0;
+      switch (s.format) {
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR:
+          value = s.value.b32;
+          break;
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_INT64_KHR:
+          value = double(s.value.i64);
+          break;
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_UINT64_KHR:
+          value = double(s.value.u64);
+          break;
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_FLOAT64_KHR:
+          value = s.value.f64;
+          break;
+        default:
+          continue;
+      }
+      out.push_back({s.name, value});
+    }
+  }
+  return out;
 }
 
 void ComputePipeline::dispatch(VkCommandBuffer cb, const void* constants, uint32_t groups_x,

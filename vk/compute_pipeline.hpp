@@ -7,10 +7,19 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
+#include <vector>
 
 namespace vki::vk {
 
 class Context;
+
+// One of the driver's statistics of a pipeline's code, as the driver names it ("Register
+// Count" on NVIDIA); booleans are 0 or 1.
+struct PipelineStatistic {
+  std::string name;
+  double value;
+};
 
 class ComputePipeline {
  public:
@@ -26,6 +35,9 @@ class ComputePipeline {
                 uint32_t groups_z = 1) const;
   // The embedded SPIR-V it was built from (for Context::pipeline's other specializations).
   std::span<const uint32_t> spirv() const { return spirv_; }
+  // The driver's statistics of its code where the context captures them
+  // (Context::pipeline_statistics_enabled); otherwise none.
+  std::vector<PipelineStatistic> statistics() const;
 
  private:
   void release();

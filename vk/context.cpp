@@ -79,17 +79,20 @@ std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
   return devices;
 }
 
-// The graphics renderer needs dynamic rendering (an extension, since the instance targets Vulkan
-// 1.2) and shader stores and atomics in the vertex and fragment stages; it is optional.
-bool supports_graphics_renderer(VkPhysicalDevice physical) {
+bool has_device_extension(VkPhysicalDevice physical, const char* name) {
   uint32_t count = 0;
   vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, nullptr);
   std::vector<VkExtensionProperties> extensions(count);
   vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, extensions.data());
-  bool has_extension = false;
   for (const auto& e : extensions)
-    has_extension |= std::strcmp(e.extensionName, VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME) == 0;
-  if (!has_extension) return false;
+    if (std::strcmp(e.extensionName, name) == 0) return true;
+  return false;
+}
+
+// The graphics renderer needs dynamic rendering (an extension, since the instance targets Vulkan
+// 1.2) and shader stores and atomics in the vertex and fragment stages; it is optional.
+bool supports_graphics_renderer(VkPhysicalDevice physical) {
+  if (!has_device_extension(physical, VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME)) return false;
   auto dynamic = make<VkPhysicalDeviceDynamicRenderingFeaturesKHR>(
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES_KHR);
   auto features =
@@ -97,6 +100,17 @@ bool supports_graphics_renderer(VkPhysicalDevice physical) {
   vkGetPhysicalDeviceFeatures2(physical, &features);
   return dynamic.dynamicRendering && features.features.fragmentStoresAndAtomics &&
          features.features.vertexPipelineStoresAndAtomics;
+}
+
+bool supports_pipeline_statistics(VkPhysicalDevice physical) {
+  if (!has_device_extension(physical, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME))
+    return false;
+  auto executable = make<VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR>(
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR);
+  auto features =
+      make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &executable);
+  vkGetPhysicalDeviceFeatures2(physical, &features);
+  return executable.pipelineExecutableInfo;
 }
 
 std::vector<DeviceInfo> describe(const std::vector<VkPhysicalDevice>& devices) {
@@ -178,6 +192,11 @@ Context::Context(const ContextOptions& options) {
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES_KHR);
     dynamic.dynamicRendering = VK_TRUE;
     if (graphics_renderer_) f12.pNext = &dynamic;
+    pipeline_statistics_ = options.pipeline_statistics && supports_pipeline_statistics(physical_);
+    auto executable = make<VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR, f12.pNext);
+    executable.pipelineExecutableInfo = VK_TRUE;
+    if (pipeline_statistics_) f12.pNext = &executable;
     auto features =
         make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     features.features.shaderInt64 = VK_TRUE;
@@ -189,6 +208,8 @@ Context::Context(const ContextOptions& options) {
     if (info_.external_semaphore_fd)
       extensions.push_back(VK_KHR_EXTERNAL_SEMAPHORE_FD_EXTENSION_NAME);
     if (graphics_renderer_) extensions.push_back(VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME);
+    if (pipeline_statistics_)
+      extensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
 
     auto device_info = make<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features);
     device_info.queueCreateInfoCount = 1;
@@ -225,6 +246,13 @@ const ComputePipeline& Context::pipeline(std::span<const uint32_t> spirv,
   if (!slot)
     slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes, specialization);
   return *slot;
+}
+
+std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> Context::pipelines() {
+  std::lock_guard lock(pipelines_mutex_);
+  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> created;
+  for (const auto& [key, pipeline] : pipelines_) created.emplace_back(pipeline.get(), key.second);
+  return created;
 }
 
 void Context::release() {

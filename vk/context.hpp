@@ -26,6 +26,10 @@ class ComputePipeline;
 struct ContextOptions {
   std::string device = "auto";  // see device_select.hpp; VKINSITU_DEVICE overrides "auto"
   bool validation = false;      // also switched on by VKINSITU_VALIDATION=1
+  // Compute pipelines keep the driver's statistics of their code (registers, instructions:
+  // ComputePipeline::statistics) where the device reports them
+  // (VK_KHR_pipeline_executable_properties: NVIDIA's driver does, lavapipe 22.3 does not).
+  bool pipeline_statistics = false;
 };
 
 // Every physical device the loader sees, described. Needs no device to be created.
@@ -48,6 +52,9 @@ class Context {
   // Dynamic rendering and vertex/fragment stores and atomics are enabled (the graphics renderer).
   bool graphics_renderer_supported() const { return graphics_renderer_; }
 
+  // ContextOptions::pipeline_statistics was asked for and the device reports them.
+  bool pipeline_statistics_enabled() const { return pipeline_statistics_; }
+
   // Validation messages (warnings and errors) seen so far.
   uint64_t validation_messages() const { return validation_messages_.load(); }
 
@@ -60,6 +67,8 @@ class Context {
   // `specialization` gives the shader's 32-bit specialization constants 0, 1, ... in order.
   const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
                                   std::vector<uint32_t> specialization = {});
+  // Every pipeline pipeline() has created, with its specialization constants.
+  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> pipelines();
 
  private:
   void release();
@@ -83,6 +92,7 @@ class Context {
   DeviceInfo info_;
   VkPhysicalDeviceMemoryProperties memory_{};
   bool graphics_renderer_ = false;
+  bool pipeline_statistics_ = false;
   std::atomic<uint64_t> validation_messages_{0};
 };
 

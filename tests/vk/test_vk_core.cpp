@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "shaders/spirv.hpp"
 #include "tests/support/test_context.hpp"
 #include "util/error.hpp"
 #include "vk/buffer.hpp"
@@ -169,6 +170,39 @@ TEST_F(VkCore, TimestampsMeasureGpuWork) {
   ASSERT_TRUE(ms.has_value());
   EXPECT_GE(*ms, 0.0);
   EXPECT_LT(*ms, 10000.0);
+}
+
+// ContextOptions::pipeline_statistics: where the device reports them (NVIDIA), each pipeline has
+// some, a register count among them; where not (lavapipe 22.3), the context works without and
+// none are reported. Off by default.
+TEST_F(VkCore, PipelineStatisticsWhereTheDeviceHasThem) {
+  const uint32_t push_bytes = 24;  // combine.comp's push constants, padded as the C++ struct
+  EXPECT_FALSE(context().pipeline_statistics_enabled());
+  vk::Context plain(vk::ContextOptions{.validation = true});
+  EXPECT_TRUE(plain.pipeline(shaders::combine(), push_bytes).statistics().empty());
+  vk::Context asking(vk::ContextOptions{.validation = true, .pipeline_statistics = true});
+  const vk::ComputePipeline& combine = asking.pipeline(shaders::combine(), push_bytes);
+  const std::vector<vk::PipelineStatistic> stats = combine.statistics();
+  EXPECT_EQ(stats.empty(), !asking.pipeline_statistics_enabled());
+  const bool nvidia = asking.info().vendor_id == 0x10de;
+  if (nvidia) {
+    EXPECT_TRUE(asking.pipeline_statistics_enabled());
+    EXPECT_TRUE(std::any_of(stats.begin(), stats.end(), [](const vk::PipelineStatistic& s) {
+      return s.name.find("egister") != std::string::npos && s.value > 0;
+    }));
+  }
+  ASSERT_EQ(asking.pipelines().size(), 1u);
+  EXPECT_EQ(asking.pipelines()[0].first, &combine);
+  EXPECT_EQ(plain.validation_messages() + asking.validation_messages(), 0u);
+}
+
+// Reports name a pipeline by its shader.
+TEST(ShaderNames, NameTheEmbeddedShaders) {
+  EXPECT_EQ(shaders::name_of(shaders::rasterize_occluded_list()), "rasterize_occluded_list");
+  EXPECT_EQ(shaders::name_of(shaders::combine()), "combine");
+  EXPECT_EQ(shaders::name_of(shaders::sphere_ray()), "sphere_ray");
+  const uint32_t not_a_shader[] = {0x07230203u};
+  EXPECT_EQ(shaders::name_of(not_a_shader), "");
 }
 
 TEST(Grid, SplitsLargeDispatchesWithinTheLimit) {
