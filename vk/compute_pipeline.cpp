@@ -78,7 +78,7 @@ std::vector<PipelineStatistic> ComputePipeline::statistics() const {
   check(properties(device, &pipeline_info, &executables, nullptr),
         "vkGetPipelineExecutablePropertiesKHR");
   std::vector<PipelineStatistic> out;
-  // A compute pipeline has one executable; were there more, each statistic would come once each.
+  // A compute pipeline has one executable (its shader); the loop takes whatever the driver lists.
   for (uint32_t e = 0; e < executables; ++e) {
     auto executable =
         make<VkPipelineExecutableInfoKHR>(VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR);
