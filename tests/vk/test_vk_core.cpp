@@ -176,13 +176,14 @@ TEST_F(VkCore, TimestampsMeasureGpuWork) {
 // some, a register count among them; where not (lavapipe 22.3), the context works without and
 // none are reported. Off by default.
 TEST_F(VkCore, PipelineStatisticsWhereTheDeviceHasThem) {
-  const uint32_t push_bytes = 24;  // combine.comp's push constants, padded as the C++ struct
+  // The shade pass: its push constants are the RasterParams address (common/raster.glsl).
+  const uint32_t push_bytes = sizeof(uint64_t);
   EXPECT_FALSE(context().pipeline_statistics_enabled());
   vk::Context plain(vk::ContextOptions{.validation = true});
-  EXPECT_TRUE(plain.pipeline(shaders::combine(), push_bytes).statistics().empty());
+  EXPECT_TRUE(plain.pipeline(shaders::shade(), push_bytes).statistics().empty());
   vk::Context asking(vk::ContextOptions{.validation = true, .pipeline_statistics = true});
-  const vk::ComputePipeline& combine = asking.pipeline(shaders::combine(), push_bytes);
-  const std::vector<vk::PipelineStatistic> stats = combine.statistics();
+  const vk::ComputePipeline& shade = asking.pipeline(shaders::shade(), push_bytes);
+  const std::vector<vk::PipelineStatistic> stats = shade.statistics();
   EXPECT_EQ(stats.empty(), !asking.pipeline_statistics_enabled());
   const bool nvidia = asking.info().vendor_id == 0x10de;
   if (nvidia) {
@@ -192,7 +193,7 @@ TEST_F(VkCore, PipelineStatisticsWhereTheDeviceHasThem) {
     }));
   }
   ASSERT_EQ(asking.pipelines().size(), 1u);
-  EXPECT_EQ(asking.pipelines()[0].first, &combine);
+  EXPECT_EQ(asking.pipelines()[0].first, &shade);
   EXPECT_EQ(plain.validation_messages() + asking.validation_messages(), 0u);
 }
 
