@@ -124,16 +124,17 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     const bool list = survivors == OcclusionSurvivors::List ||
                       survivors == OcclusionSurvivors::Binned ||
                       (survivors == OcclusionSurvivors::Auto && !cpu_device);
-    occluded_pass_ =
-        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
-                          sizeof(uint64_t), pass1_constants());
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
     }
-    std::vector<uint32_t> marks = pass1_constants();
-    marks.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5
-    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), marks);
+    std::vector<uint32_t> occlusion = pass1_constants();
+    occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
+    occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
+    occluded_pass_ =
+        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
+                          sizeof(uint64_t), occlusion);
+    occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
     if (list)
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -316,7 +317,10 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     // stream where it has none).
     const vk::Grid streamed =
         vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
-    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
+    // The list pass draws no footprint, so it batches no pixels; its constants are its own.
+    const vk::ComputePipeline& cull =
+        survivors_pass_ ? *occluded_pass_ : pass1(*occluded_pass_, passes);
+    cull.dispatch(cb, &params, streamed.x, streamed.y);
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
     const vk::Grid grid = vk::grid_for(groups, max_groups);
@@ -392,7 +396,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
-    p.cull_streams = cull_streams_;
     vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (survivors_pass_) {

@@ -14,20 +14,24 @@ layout(local_size_x = 128) in;
 #define VKI_MARKS_KEPT
 #include "common/draw_particle.glsl"
 
+// The places of the input pass 1 reads from at once (RasterOptions::cull_streams): a constant, so
+// that the divisions below are multiplies (id 6; 5 is the occluders' kMarkedRunsEvery).
+layout(constant_id = 6) const uint kCullStreams = 1u;
+
 shared uint group_listed, group_first;
 
 void main() {
   RasterParams p = pc.params;
   // Workgroups start in order of their ids: consecutive ids take their particles from
-  // cull_streams places spread over the input, each walked in order, so that in input sorted in
+  // kCullStreams places spread over the input, each walked in order, so that in input sorted in
   // space (cell order) the spheres drawn at one time are spread over the scene too, and
   // each finds the marks of those before it in front (raster_params.glsl).
   // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
   // those past them have no particles.
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  uint stream_groups = ((p.count + 127u) / 128u + p.cull_streams - 1u) / p.cull_streams;
-  uint along = group / p.cull_streams;
-  uint thread = ((group % p.cull_streams) * stream_groups + along) * 128u + gl_LocalInvocationID.x;
+  uint stream_groups = ((p.count + 127u) / 128u + kCullStreams - 1u) / kCullStreams;
+  uint along = group / kCullStreams;
+  uint thread = ((group % kCullStreams) * stream_groups + along) * 128u + gl_LocalInvocationID.x;
   if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
   begin_group_counts();
   Footprint f;

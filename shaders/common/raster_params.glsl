@@ -54,7 +54,6 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t hiz;              // uvec4 per hiz block (common/hiz.glsl): its tiles' least
                              // marks, or 0
   uint hiz_blocks_x;         // hiz blocks across the image
-  uint cull_streams;         // places pass 1 with a survivor list reads from at once, >= 1
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
 };
