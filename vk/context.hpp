@@ -68,7 +68,7 @@ class Context {
   const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
                                   std::vector<uint32_t> specialization = {});
   // Every pipeline pipeline() has created, with its specialization constants.
-  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> pipelines();
+  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> pipelines() const;
 
  private:
   void release();
@@ -85,8 +85,8 @@ class Context {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   VkSemaphore submit_timeline_ = VK_NULL_HANDLE;
   uint64_t submit_value_ = 0;
-  std::mutex submit_mutex_;  // the command pool and queue need external synchronization
-  std::mutex pipelines_mutex_;
+  std::mutex submit_mutex_;             // the command pool and queue need external synchronization
+  mutable std::mutex pipelines_mutex_;  // pipelines() reads under it too
   std::map<std::pair<const uint32_t*, std::vector<uint32_t>>, std::unique_ptr<ComputePipeline>>
       pipelines_;
   DeviceInfo info_;
