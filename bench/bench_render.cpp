@@ -29,7 +29,7 @@ double median(std::vector<double> v) {
 
 // The driver's statistics (registers, instructions) of every compute pipeline the context made,
 // where it captures them; null where the device reports none.
-nlohmann::json pipelines_json(vki::vk::Context& context) {
+nlohmann::json pipelines_json(const vki::vk::Context& context) {
   if (!context.pipeline_statistics_enabled()) return nullptr;
   nlohmann::json pipelines = nlohmann::json::array();
   for (const auto& [pipeline, specialization] : context.pipelines()) {

@@ -148,10 +148,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   }
 }
 
-std::vector<uint32_t> ComputeRasterizer::pass1_constants(bool pixels_batched) const {
+std::vector<uint32_t> ComputeRasterizer::pass1_constants() const {
   const bool cpu_device = context_.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  return {!deferred_, options_.early_depth_test, 0, pixels_batched ? kBatchedPixels : 1,
-          cpu_device};
+  return {!deferred_, options_.early_depth_test, 0, 1, cpu_device};
 }
 
 bool shared_tiles_fit(uint32_t width, uint32_t height) {
@@ -201,7 +200,11 @@ ComputeRasterizer::PassChoice ComputeRasterizer::choose_passes(const FrameReques
 const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& pass,
                                                     const PassChoice& passes) const {
   if (!passes.pixels_batched) return pass;
-  return context_.pipeline(pass.spirv(), sizeof(uint64_t), pass1_constants(true));
+  // The pass's own constants (occlusion culling's passes have more than pass1_constants), with
+  // kPixelBatch (id 3) batching.
+  std::vector<uint32_t> batched = pass.specialization();
+  batched.at(3) = kBatchedPixels;
+  return context_.pipeline(pass.spirv(), sizeof(uint64_t), std::move(batched));
 }
 
 // Occlusion culling's own buffers where it may run (hiz tiles, the survivor list), for the
@@ -317,10 +320,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     // stream where it has none).
     const vk::Grid streamed =
         vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
-    // The list pass draws no footprint, so it batches no pixels; its constants are its own.
-    const vk::ComputePipeline& cull =
-        survivors_pass_ ? *occluded_pass_ : pass1(*occluded_pass_, passes);
-    cull.dispatch(cb, &params, streamed.x, streamed.y);
+    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
     const vk::Grid grid = vk::grid_for(groups, max_groups);

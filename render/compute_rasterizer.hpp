@@ -101,9 +101,9 @@ class ComputeRasterizer {
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
-  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own), kMarksBySwap
-  // (common/hiz.glsl).
-  std::vector<uint32_t> pass1_constants(bool pixels_batched = false) const;
+  // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own; 1 here, pass1()
+  // makes the batching twin), kMarksBySwap (common/hiz.glsl).
+  std::vector<uint32_t> pass1_constants() const;
   // One of pass 1's pipelines as a frame runs it: `pass` itself (each pixel in turn), or the
   // same shader batching pixels, created on first use.
   const vk::ComputePipeline& pass1(const vk::ComputePipeline& pass, const PassChoice& passes) const;

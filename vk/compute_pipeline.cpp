@@ -11,7 +11,10 @@ namespace vki::vk {
 ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spirv,
                                  uint32_t push_constant_bytes,
                                  std::span<const uint32_t> specialization)
-    : context_(context), push_constant_bytes_(push_constant_bytes), spirv_(spirv) {
+    : context_(context),
+      push_constant_bytes_(push_constant_bytes),
+      spirv_(spirv),
+      specialization_(specialization.begin(), specialization.end()) {
   VkDevice device = context.device();
   VkShaderModule module = VK_NULL_HANDLE;
   try {

@@ -35,6 +35,8 @@ class ComputePipeline {
                 uint32_t groups_z = 1) const;
   // The embedded SPIR-V it was built from (for Context::pipeline's other specializations).
   std::span<const uint32_t> spirv() const { return spirv_; }
+  // The specialization constants it was built with, for variants of them.
+  const std::vector<uint32_t>& specialization() const { return specialization_; }
   // The driver's statistics of its code where the context captures them
   // (Context::pipeline_statistics_enabled); otherwise none.
   std::vector<PipelineStatistic> statistics() const;
@@ -47,6 +49,7 @@ class ComputePipeline {
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   uint32_t push_constant_bytes_;
   std::span<const uint32_t> spirv_;
+  std::vector<uint32_t> specialization_;
 };
 
 // Splits `groups` workgroups into an (x, y) grid within the device's per-dimension limit; the
