@@ -12,6 +12,7 @@ layout(local_size_x = 128) in;
 
 #define VKI_GROUP_COUNTERS
 #define VKI_MARKS_KEPT
+#define VKI_HIZ_TEST_UNROLLED
 #include "common/draw_particle.glsl"
 
 // The places of the input pass 1 reads from at once (RasterOptions::cull_streams): a constant, so

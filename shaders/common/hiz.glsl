@@ -9,6 +9,8 @@
 
 #include "raster.glsl"
 
+#extension GL_EXT_control_flow_attributes : require
+
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer HizBlocks { uvec4 b[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HizMarks { uint v[]; };
 
@@ -72,6 +74,20 @@ bool occluded(vec3 c, float r, ivec4 box) {
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
   uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
   if (any(greaterThan(span, uvec2(2u)))) return false;
+#ifdef VKI_HIZ_TEST_UNROLLED
+  // The culling pass (rasterize_occluded_list.comp), where nearly every box is hidden and a
+  // subgroup mostly holds boxes over 2 and over 3 blocks: one unrolled run over the 3 x 3 blocks,
+  // each loaded only where the box reaches it, costs the subgroup less than running both paths
+  // below (the pass 7% faster on an H200; docs/performance.md). The list's pass, where most are
+  // drawn, gains more by the loop's early return; a CPU device's lanes run both paths anyway.
+  uint farthest = 0u;
+  [[unroll]] for (uint k = 0u; k < 9u; ++k) {
+    uvec2 o = uvec2(k % 3u, k / 3u);
+    if (all(lessThanEqual(o, span)))
+      farthest = max(farthest, farthest_mark(top_left + o, first, last));
+  }
+  return farthest < nearest;
+#else
   // Most boxes lie within 2 x 2 blocks: their four loads go out together.
   if (all(lessThanEqual(span, uvec2(1u)))) {
     uint farthest = max(max(farthest_mark(top_left, first, last),
@@ -84,6 +100,7 @@ bool occluded(vec3 c, float r, ivec4 box) {
     if (farthest_mark(top_left + min(uvec2(k % 3u, k / 3u), span), first, last) >= nearest)
       return false;
   return true;
+#endif
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
