@@ -66,21 +66,28 @@ TEST_F(ComputeRasterizerTest, EveryFootprintPathGivesTheSameImage) {
   p.scalar.push_back(0.5);
   Scene s{"lattice_paths", p, full_request(p, 101, 77, View::Iso)};
   s.request.style.shading = Shading::Lambert;
-  uint64_t large_counts[4], i = 0;
-  for (uint32_t threshold : {0u, 400u, 1u << 30}) {
-    RasterOptions options;
-    options.large_threshold = threshold;  // all large, mixed, all small
-    large_counts[i++] = check_scene(s, options).counts.large;
+  // Without occlusion culling, and with it and its survivor list (the GPUs' path, on any device):
+  // the culling pass hands the large on to pass 2.
+  for (OcclusionCulling culling : {OcclusionCulling::Off, OcclusionCulling::On}) {
+    SCOPED_TRACE(int(culling));
+    const RasterOptions base{.occlusion_culling = culling,
+                             .occlusion_survivors = OcclusionSurvivors::List};
+    uint64_t large_counts[4], i = 0;
+    for (uint32_t threshold : {0u, 400u, 1u << 30}) {
+      RasterOptions options = base;
+      options.large_threshold = threshold;  // all large, mixed, all small
+      large_counts[i++] = check_scene(s, options).counts.large;
+    }
+    RasterOptions overflow = base;  // tile items run out: the rest go to the whole-particle list
+    overflow.large_threshold = 0;
+    overflow.large_tile_capacity = 7;
+    large_counts[i++] = check_scene(s, overflow).counts.large;
+    EXPECT_EQ(large_counts[0], p.size());
+    EXPECT_GT(large_counts[1], 0u);
+    EXPECT_LT(large_counts[1], p.size());
+    EXPECT_EQ(large_counts[2], 0u);
+    EXPECT_EQ(large_counts[3], p.size());
   }
-  RasterOptions overflow;  // tile items run out: the rest go to the whole-particle list
-  overflow.large_threshold = 0;
-  overflow.large_tile_capacity = 7;
-  large_counts[i++] = check_scene(s, overflow).counts.large;
-  EXPECT_EQ(large_counts[0], p.size());
-  EXPECT_GT(large_counts[1], 0u);
-  EXPECT_LT(large_counts[1], p.size());
-  EXPECT_EQ(large_counts[2], 0u);
-  EXPECT_EQ(large_counts[3], p.size());
 }
 
 TEST_F(ComputeRasterizerTest, MortonOrderGivesTheSameImage) {
