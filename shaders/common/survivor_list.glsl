@@ -25,12 +25,14 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
   uint index[];
 };
 
-// The screen bin of a footprint: where its box's centre lies. Integer maths, the same in every
-// pipeline.
+// The screen bin of a footprint: where its box's centre lies. In float maths, a multiply where
+// a GPU divides integers in a dozen instructions: the culling pass's subgroups nearly all list
+// a footprint, and run them. A centre rounded across a bin's edge changes only the list's order.
 uint footprint_bin(ivec4 box) {
   RasterParams p = pc.params;
-  uvec2 centre = uvec2(box.xy) + (uvec2(box.zw - box.xy) >> 1);
-  uvec2 bin = min(centre / uvec2(p.bin_width, p.bin_height), uvec2(p.bins_x, p.bins_y) - 1u);
+  uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
+  vec2 centre = vec2(uvec2(box.xy) + (uvec2(box.zw - box.xy) >> 1));
+  uvec2 bin = min(uvec2(centre / vec2(p.bin_width, p.bin_height)), last);
   return bin.y * p.bins_x + bin.x;
 }
 
