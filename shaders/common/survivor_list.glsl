@@ -25,9 +25,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
   uint index[];
 };
 
-// The screen bin of a footprint: where its box's centre lies. In float maths, a multiply where
-// a GPU divides integers in a dozen instructions: the culling pass's subgroups nearly all list
-// a footprint, and run them. A centre rounded across a bin's edge changes only the list's order.
+// The screen bin of a footprint: where its box's centre lies. In float maths (a reciprocal and a
+// multiply), since an integer division is a long sequence on a GPU and nearly every subgroup of
+// the culling pass lists a footprint (docs/performance.md). A centre rounded across a bin's edge
+// changes only the list's order.
 uint footprint_bin(ivec4 box) {
   RasterParams p = pc.params;
   uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
