@@ -32,11 +32,11 @@ double median(std::vector<double> v) {
 nlohmann::json pipelines_json(const vki::vk::Context& context) {
   if (!context.pipeline_statistics_enabled()) return nullptr;
   nlohmann::json pipelines = nlohmann::json::array();
-  for (const auto& [pipeline, specialization] : context.pipelines()) {
+  for (const vki::vk::ComputePipeline* pipeline : context.pipelines()) {
     nlohmann::json statistics = nlohmann::json::object();
     for (const vki::vk::PipelineStatistic& s : pipeline->statistics()) statistics[s.name] = s.value;
     pipelines.push_back({{"shader", vki::shaders::name_of(pipeline->spirv())},
-                         {"specialization", specialization},
+                         {"specialization", pipeline->specialization()},
                          {"statistics", statistics}});
   }
   return pipelines;

@@ -248,10 +248,10 @@ const ComputePipeline& Context::pipeline(std::span<const uint32_t> spirv,
   return *slot;
 }
 
-std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> Context::pipelines() const {
+std::vector<const ComputePipeline*> Context::pipelines() const {
   std::lock_guard lock(pipelines_mutex_);
-  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> created;
-  for (const auto& [key, pipeline] : pipelines_) created.emplace_back(pipeline.get(), key.second);
+  std::vector<const ComputePipeline*> created;
+  for (const auto& [key, pipeline] : pipelines_) created.push_back(pipeline.get());
   return created;
 }
 

@@ -67,8 +67,8 @@ class Context {
   // `specialization` gives the shader's 32-bit specialization constants 0, 1, ... in order.
   const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
                                   std::vector<uint32_t> specialization = {});
-  // Every pipeline pipeline() has created, with its specialization constants.
-  std::vector<std::pair<const ComputePipeline*, std::vector<uint32_t>>> pipelines() const;
+  // Every pipeline pipeline() has created (each knows its specialization constants).
+  std::vector<const ComputePipeline*> pipelines() const;
 
  private:
   void release();

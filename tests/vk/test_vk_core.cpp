@@ -193,7 +193,7 @@ TEST_F(VkCore, PipelineStatisticsWhereTheDeviceHasThem) {
     }));
   }
   ASSERT_EQ(asking.pipelines().size(), 1u);
-  EXPECT_EQ(asking.pipelines()[0].first, &shade);
+  EXPECT_EQ(asking.pipelines()[0], &shade);
   EXPECT_EQ(plain.validation_messages() + asking.validation_messages(), 0u);
 }
 
