@@ -119,6 +119,16 @@ vec2 image_point(vec3 c) {
               (1.0 - c.y / (c.z * p.tan_y)) * 0.5 * float(p.height));
 }
 
+// The screen bin (bins_x x bins_y, each bin_width x bin_height pixels) holding image point
+// `pixel`, clamped to the image's; clamped again as integers, since a NaN (overflowing
+// coordinates) converts to an unknown uint.
+uint pixel_bin(vec2 pixel) {
+  RasterParams p = pc.params;
+  uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
+  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(last));
+  return min(uint(bin.y), last.y) * p.bins_x + min(uint(bin.x), last.x);
+}
+
 // The unit ray through the center of pixel (i, j), in camera space.
 vec3 pixel_ray(int i, int j) {
   RasterParams p = pc.params;

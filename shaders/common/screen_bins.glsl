@@ -37,11 +37,8 @@ uint screen_bin(uint index) {
   vec3 c = camera_center(sphere);
   if (!(c.z > 0.0)) return 0u;
   vec2 ndc = c.xy / (c.z * vec2(p.tan_x, p.tan_y));
-  vec2 pixel = vec2((ndc.x + 1.0) * 0.5 * float(p.width), (1.0 - ndc.y) * 0.5 * float(p.height));
-  // Clamped again as integers: a NaN (overflowing coordinates) converts to an unknown uint.
-  uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
-  vec2 bin = clamp(pixel / vec2(p.bin_width, p.bin_height), vec2(0.0), vec2(last));
-  return min(uint(bin.y), last.y) * p.bins_x + min(uint(bin.x), last.x);
+  return pixel_bin(
+      vec2((ndc.x + 1.0) * 0.5 * float(p.width), (1.0 - ndc.y) * 0.5 * float(p.height)));
 }
 
 // The items to bin: the particles, or the footprints the survivor list holds.

@@ -25,16 +25,12 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
   uint index[];
 };
 
-// The screen bin of a footprint: where its box's centre lies. In float maths (a reciprocal and a
-// multiply), since an integer division is a long sequence on a GPU and nearly every subgroup of
-// the culling pass lists a footprint (docs/performance.md). A centre rounded across a bin's edge
-// changes only the list's order.
+// The screen bin of a footprint: where its box's centre lies. In float maths (pixel_bin), since
+// an integer division is a long sequence on a GPU and nearly every subgroup of the culling pass
+// lists a footprint (docs/performance.md). A centre rounded across a bin's edge changes only the
+// list's order.
 uint footprint_bin(ivec4 box) {
-  RasterParams p = pc.params;
-  uvec2 last = uvec2(p.bins_x, p.bins_y) - 1u;
-  vec2 centre = vec2(uvec2(box.xy) + (uvec2(box.zw - box.xy) >> 1));
-  uvec2 bin = min(uvec2(centre / vec2(p.bin_width, p.bin_height)), last);
-  return bin.y * p.bins_x + bin.x;
+  return pixel_bin(vec2(uvec2(box.xy) + (uvec2(box.zw - box.xy) >> 1)));
 }
 
 // Lists footprint `f` at `slot`, and its screen bin where the list is to be binned: the binning
