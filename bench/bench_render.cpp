@@ -6,6 +6,7 @@
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
 //                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
+//                [--cull-batches N]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   int repeat = 20;
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
-  uint32_t marked_runs_every = 0, cull_streams = 0;
+  uint32_t marked_runs_every = 0, cull_streams = 0, cull_batches = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
@@ -108,6 +109,10 @@ int main(int argc, char** argv) {
                  "Occlusion culling with a survivor list: pass 1 reads from N places of the input "
                  "at once (0: the default)")
       ->capture_default_str();
+  app.add_option("--cull-batches", cull_batches,
+                 "Occlusion culling with a survivor list: each thread of pass 1 tests N particles "
+                 "(0: the default)")
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -143,6 +148,7 @@ int main(int argc, char** argv) {
     options.screen_bins_x = bins_x;
     options.marked_runs_every = marked_runs_every;
     options.cull_streams = cull_streams;
+    options.cull_batches = cull_batches;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
@@ -194,6 +200,7 @@ int main(int argc, char** argv) {
         {"screen_bins_x", bins_x},
         {"marked_runs_every", marked_runs_every},
         {"cull_streams", cull_streams},
+        {"cull_batches", cull_batches},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},

@@ -112,6 +112,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       "marked runs every " << options.marked_runs_every << ": at most " << kMostMarkedRunsEvery);
   VKI_REQUIRE(options.cull_streams <= kMostCullStreams, UsageError,
               "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
+  VKI_REQUIRE(options.cull_batches <= kMostCullBatches, UsageError,
+              "cull batches " << options.cull_batches << ": at most " << kMostCullBatches);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
   const vk::DeviceInfo& info = context.info();
@@ -127,10 +129,12 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
+      cull_batches_ = options.cull_batches ? options.cull_batches : kCullBatches;
     }
     std::vector<uint32_t> occlusion = pass1_constants();
     occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
     occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
+    occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
     occluded_pass_ =
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), occlusion);
@@ -316,10 +320,11 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
-    // As many workgroups as the list pass's streams hold (rasterize_occluded_list.comp; one
-    // stream where it has none).
+    // As many workgroups as the list pass's streams hold, of cull_batches_ particles a thread
+    // (rasterize_occluded_list.comp; one stream and one batch where it has none).
+    const uint64_t runs = (groups + cull_batches_ - 1) / cull_batches_;
     const vk::Grid streamed =
-        vk::grid_for((groups + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
+        vk::grid_for((runs + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
     pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {

@@ -118,6 +118,7 @@ class ComputeRasterizer {
   const vk::ComputePipeline* occluded_pass_ = nullptr;
   uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
   uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
+  uint32_t cull_batches_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;

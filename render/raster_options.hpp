@@ -85,12 +85,14 @@ struct RasterOptions {
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
   // Where occlusion culling lists its survivors, the marks of its first pass come from one run
   // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
-  // cull_streams places of the input at once (rasterize_occluded_list.comp); 0: kMarkedRunsEvery,
-  // kCullStreams.
+  // cull_streams places of the input at once, each of its threads testing cull_batches particles
+  // (rasterize_occluded_list.comp); 0: kMarkedRunsEvery, kCullStreams, kCullBatches.
   uint32_t marked_runs_every = 0;
   uint32_t cull_streams = 0;
+  uint32_t cull_batches = 0;
 };
-constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64;
+constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 16;
+constexpr uint32_t kMostCullBatches = 256;  // a workgroup's counts of each kind fit 16 bits
 
 }  // namespace vki

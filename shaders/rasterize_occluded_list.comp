@@ -1,25 +1,52 @@
 #version 460
 // Compute rasterizer, pass 1 with occlusion culling on GPUs, after the first hiz marks
-// (raster_params.glsl): one thread per particle, in input or screen-binned order. The spheres it
-// keeps mark the hiz, and their small footprints are appended to the survivor list (one atomic a
-// workgroup), which rasterize_survivors.comp tests again and draws with every lane busy; large
-// ones go to pass 2 from here. It draws only splats: no footprint's pixel loop is in this
-// pipeline, whose registers would limit the workgroups that hide its reads' latency. Its counts
-// reach the counters once a workgroup (VKI_GROUP_COUNTERS, common/draw_particle.glsl).
+// (raster_params.glsl): each thread tests kCullBatches particles, one batch of its workgroup's
+// 128 after another, in input or screen-binned order. The spheres it keeps wait in their
+// subgroup's queue until a subgroup's worth has come; then every lane marks the hiz with one
+// and appends its small footprint to the survivor list, which rasterize_survivors.comp tests
+// again and draws with every lane busy (large ones go to pass 2 as they are found). Marking as
+// found ran the marks with one or two lanes of 32 in most subgroups: this pass is bound by
+// issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel loop is
+// in this pipeline, whose registers would limit the workgroups that hide its reads' latency.
+// Each subgroup sums its counts over its batches, and the workgroup adds them to the counters
+// once.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 
 layout(local_size_x = 128) in;
 
-#define VKI_GROUP_COUNTERS
-#define VKI_MARKS_KEPT
 #define VKI_HIZ_TEST_UNROLLED
 #include "common/draw_particle.glsl"
 
 // The places of the input pass 1 reads from at once (RasterOptions::cull_streams): a constant, so
 // that the divisions below are multiplies (id 6; 5 is the occluders' kMarkedRunsEvery).
 layout(constant_id = 6) const uint kCullStreams = 1u;
+// The particles each thread tests (RasterOptions::cull_batches; id 7).
+layout(constant_id = 7) const uint kCullBatches = 1u;
 
-shared uint group_listed, group_first;
+// Each subgroup's kept spheres until it marks and lists them: gl_SubgroupSize may wait, and one
+// batch may bring as many more. Centre and radius (negative: large, handed to pass 2 already,
+// so only marked), and index.
+shared vec4 queued_sphere[2u * 128u];
+shared uint queued_index[2u * 128u];
+// The workgroup's counts: skipped and culled, large and splats (16 bits each), occluded.
+shared uint group_counts[3];
+
+// Marks the hiz with the queued sphere at `at` and lists it unless it is large; `holds`: whether
+// the lane holds one. In uniform control flow: the list's slots are taken once a subgroup.
+void mark_and_list(uint at, bool holds) {
+  RasterParams p = pc.params;
+  vec4 sphere = holds ? queued_sphere[at] : vec4(0.0);
+  uint index = holds ? queued_index[at] : 0u;
+  if (holds && p.occlusion_pass == kOcclusionCulled)
+    mark_occluder(sphere.xyz, length(sphere.xyz), abs(sphere.w));
+  bool listed = holds && sphere.w > 0.0;
+  uvec4 ballot = subgroupBallot(listed);
+  uint appended = subgroupBallotBitCount(ballot), first = 0u;
+  if (subgroupElect() && appended > 0u) first = atomicAdd(Survivors(p.survivors).count, appended);
+  uint slot = subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
+  if (listed) store_survivor(slot, index, sphere.xyz);
+}
 
 void main() {
   RasterParams p = pc.params;
@@ -29,29 +56,57 @@ void main() {
   // each finds the marks of those before it in front (raster_params.glsl).
   // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
   // those past them have no particles.
+  const uint run = 128u * kCullBatches;
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  uint stream_groups = ((p.count + 127u) / 128u + kCullStreams - 1u) / kCullStreams;
+  uint stream_groups = ((p.count + run - 1u) / run + kCullStreams - 1u) / kCullStreams;
   uint along = group / kCullStreams;
-  uint thread = ((group % kCullStreams) * stream_groups + along) * 128u + gl_LocalInvocationID.x;
-  if (gl_LocalInvocationID.x == 0u) group_listed = 0u;
-  begin_group_counts();
-  Footprint f;
-  bool draw = classify_particle(thread, along < stream_groups && thread < p.count, f);
-  bool listed = draw && !f.large;
-  // The workgroup's footprints take one run of slots: each subgroup its part of it (a shared
-  // atomic), the workgroup the run (one atomic on the list's count).
-  uvec4 ballot = subgroupBallot(listed);
-  uint appended = subgroupBallotBitCount(ballot), first = 0u;
-  if (subgroupElect() && appended > 0u) first = atomicAdd(group_listed, appended);
+  uint first = ((group % kCullStreams) * stream_groups + along) * run + gl_LocalInvocationID.x;
+  if (gl_LocalInvocationID.x < 3u) group_counts[gl_LocalInvocationID.x] = 0u;
   barrier();
-  if (gl_LocalInvocationID.x == 0u && group_listed > 0u)
-    group_first = atomicAdd(Survivors(p.survivors).count, group_listed);
-  barrier();
-  uint slot = group_first + subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
-  if (listed) {
-    store_survivor(slot, f);
-  } else if (draw) {
-    hand_to_large_pass(f);
+
+  uint queue = gl_SubgroupID * 2u * gl_SubgroupSize, queued = 0u;
+  uint rare = 0u, rarer = 0u, hiddens = 0u;
+  // The batches' count known only at run time, and the loop not unrolled: so built, the pass took
+  // 2.33 ms at 100M on an H200, where with the constant count it took 2.51 (docs/performance.md).
+  uint batches = along < stream_groups ? kCullBatches : 0u;
+  [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
+    uint slot = first + batch * 128u;
+    Footprint f;
+    float len;
+    ParticleTests t;
+    bool kept = test_particle(slot, slot < p.count, f, len, t);
+    rare += subgroupAdd(uint(t.skipped) | uint(t.culled) << 16u);
+    rarer += subgroupAdd(uint(t.large) | uint(t.splatted) << 16u);
+    hiddens += subgroupBallotBitCount(subgroupBallot(t.hidden));
+    if (kept && f.large) hand_to_large_pass(f);
+    uvec4 ballot = subgroupBallot(kept);
+    if (kept) {
+      uint at = queue + queued + subgroupBallotExclusiveBitCount(ballot);
+      queued_sphere[at] = vec4(f.c, f.large ? -f.radius : f.radius);
+      queued_index[at] = f.index;
+    }
+    queued += subgroupBallotBitCount(ballot);
+    if (queued >= gl_SubgroupSize) {
+      // The last subgroup's worth, every lane one: written by other lanes, read after the
+      // barrier, and read before the next batch writes over them.
+      queued -= gl_SubgroupSize;
+      subgroupBarrier();
+      mark_and_list(queue + queued + gl_SubgroupInvocationID, true);
+      subgroupBarrier();
+    }
   }
-  flush_group_counts();
+  subgroupBarrier();
+  mark_and_list(queue + gl_SubgroupInvocationID, gl_SubgroupInvocationID < queued);
+
+  if (subgroupElect()) {
+    if (rare > 0u) atomicAdd(group_counts[0], rare);
+    if (rarer > 0u) atomicAdd(group_counts[1], rarer);
+    if (hiddens > 0u) atomicAdd(group_counts[2], hiddens);
+  }
+  barrier();
+  if (gl_LocalInvocationID.x == 0u) {
+    uint counted = group_counts[0], more = group_counts[1];
+    add_counts(counter_slot(group), counted & 0xffffu, counted >> 16u, more & 0xffffu, more >> 16u,
+               group_counts[2]);
+  }
 }

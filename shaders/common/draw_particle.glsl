@@ -1,13 +1,12 @@
 // Pass 1's work for one particle, shared by the one-thread-per-particle pass (rasterize_small.comp)
 // and the shared-tile pass (rasterize_tiles.comp): skips invalid particles, draws sub-pixel ones
 // as one-pixel splats in fast quality, culls those that cover no pixel center (and, with
-// occlusion culling, those behind the hiz marks: raster_params.glsl; where VKI_MARKS_KEPT is
-// defined, those it keeps mark the hiz), draws footprints of up to large_threshold pixels
-// itself, and hands bigger ones to pass 2 (rasterize_large.comp) as work items of kTilesPerItem
-// tiles each, so a footprint of a million pixels is spread over hundreds of workgroups. If the
-// item list is full the particle goes to the whole-particle list instead (one workgroup for all
-// its pixels). Called in uniform control flow (it counts per subgroup); `slot` is the
-// particle's place in pass 1's order.
+// occlusion culling, those behind the hiz marks: raster_params.glsl), draws footprints of up to
+// large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as work
+// items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over hundreds of
+// workgroups. If the item list is full the particle goes to the whole-particle list instead (one
+// workgroup for all its pixels). Called in uniform control flow (it counts per subgroup); `slot` is
+// the particle's place in pass 1's order.
 #ifndef VKI_DRAW_PARTICLE_GLSL
 #define VKI_DRAW_PARTICLE_GLSL
 
@@ -22,15 +21,6 @@
 // (RasterOptions::pixel_batch, docs/performance.md).
 layout(constant_id = 3) const uint kPixelBatch = 1u;
 
-#ifdef VKI_GROUP_COUNTERS
-// A shader defining VKI_GROUP_COUNTERS sums its workgroup's counts here (skipped, culled, large,
-// splats, occluded), between begin_group_counts() and flush_group_counts(), which adds them to
-// the counters once: where nearly every subgroup has something to count (the occluded of the
-// rest pass), a global atomic per subgroup measured 0.7 ms of the rest pass's 3.9 at 100M
-// (docs/performance.md).
-shared uint group_counts[5];
-#endif
-
 // Adds the counts that are not zero to `counters`.
 void add_counts(RasterCounters counters, uint skipped, uint culled, uint larges, uint splats,
                 uint hiddens) {
@@ -41,24 +31,18 @@ void add_counts(RasterCounters counters, uint skipped, uint culled, uint larges,
   if (hiddens > 0u) atomicAdd(counters.occluded, hiddens);
 }
 
-#ifdef VKI_GROUP_COUNTERS
-// Both in uniform control flow: the first and the last thing the workgroup does.
-void begin_group_counts() {
-  if (gl_LocalInvocationID.x < 5u) group_counts[gl_LocalInvocationID.x] = 0u;
-  barrier();
-}
+// What test_particle found of a particle, for the counters.
+struct ParticleTests {
+  bool skipped;   // in range, but not valid
+  bool culled;    // valid, but no pixel centre can hit it
+  bool large;     // a footprint for the large pass
+  bool splatted;  // drawn as a one-pixel splat
+  bool hidden;    // behind the hiz marks
+};
 
-void flush_group_counts() {
-  barrier();
-  if (gl_LocalInvocationID.x == 0u) {
-    add_counts(counter_slot(gl_WorkGroupID.x), group_counts[0], group_counts[1], group_counts[2],
-               group_counts[3], group_counts[4]);
-  }
-}
-#endif
-
-// Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
-bool classify_particle(uint slot, bool in_range, out Footprint f) {
+// Tests the particle of `slot`, drawing it where it is a splat; true, with its footprint and
+// the length of its centre, if it is left to draw. Counts nothing.
+bool test_particle(uint slot, bool in_range, out Footprint f, out float len, out ParticleTests t) {
   RasterParams p = pc.params;
   // The particle: the slot's own, or in screen-binned order the one sorted there
   // (common/screen_bins.glsl).
@@ -77,35 +61,29 @@ bool classify_particle(uint slot, bool in_range, out Footprint f) {
   }
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
+  len = length(c);  // one length for the test and the marks
   bool hidden = p.occlusion_pass == kOcclusionCulled && drawn && !splat_done && !large &&
-                occluded(c, sphere.w, box);
+                occluded(c, len, sphere.w, box);
+  t = ParticleTests(in_range && !valid, valid && !drawn, large, splatted, hidden);
+  f = Footprint(index, sphere.w, c, box, large);
+  return drawn && !splat_done && !hidden;
+}
 
-  // Count per subgroup, one atomic each (global, or in group_counts), while control flow is
-  // still uniform.
-  uint skipped = subgroupBallotBitCount(subgroupBallot(in_range && !valid));
-  uint culled = subgroupBallotBitCount(subgroupBallot(valid && !drawn));
-  uint larges = subgroupBallotBitCount(subgroupBallot(large));
-  uint splats = subgroupBallotBitCount(subgroupBallot(splatted));
-  uint hiddens = subgroupBallotBitCount(subgroupBallot(hidden));
-#ifdef VKI_GROUP_COUNTERS
-  if (subgroupElect()) {
-    if (skipped > 0u) atomicAdd(group_counts[0], skipped);
-    if (culled > 0u) atomicAdd(group_counts[1], culled);
-    if (larges > 0u) atomicAdd(group_counts[2], larges);
-    if (splats > 0u) atomicAdd(group_counts[3], splats);
-    if (hiddens > 0u) atomicAdd(group_counts[4], hiddens);
-  }
-#else
+// Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
+bool classify_particle(uint slot, bool in_range, out Footprint f) {
+  float len;
+  ParticleTests t;
+  bool kept = test_particle(slot, in_range, f, len, t);
+  // Count per subgroup, one atomic each, while control flow is still uniform.
+  uint skipped = subgroupBallotBitCount(subgroupBallot(t.skipped));
+  uint culled = subgroupBallotBitCount(subgroupBallot(t.culled));
+  uint larges = subgroupBallotBitCount(subgroupBallot(t.large));
+  uint splats = subgroupBallotBitCount(subgroupBallot(t.splatted));
+  uint hiddens = subgroupBallotBitCount(subgroupBallot(t.hidden));
   if (subgroupElect()) {
     add_counts(counter_slot(gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID), skipped, culled,
                larges, splats, hiddens);
   }
-#endif
-  f = Footprint(index, sphere.w, c, box, large);
-  bool kept = drawn && !splat_done && !hidden;
-#ifdef VKI_MARKS_KEPT
-  if (kept && p.occlusion_pass == kOcclusionCulled) mark_occluder(c, sphere.w);
-#endif
   return kept;
 }
 

@@ -61,14 +61,13 @@ uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
   return max(max(kept.x, kept.y), max(kept.z, kept.w));
 }
 
-// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
-// pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
-// cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
-// computes is at least that, less rounding of a few ulps, and the margin below is far wider.
-// Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
-// they are.
-bool occluded(vec3 c, float r, ivec4 box) {
-  float len = length(c);
+// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, len =
+// length(c), radius r, pixel box `box`) lies entirely beyond the mark of every hiz tile its box
+// touches, so that it cannot win any pixel. Its nearest point is |c| - r away; every entry distance
+// ray_sphere_entry computes is at least that, less rounding of a few ulps, and the margin below is
+// far wider. Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are
+// drawn as they are.
+bool occluded(vec3 c, float len, float r, ivec4 box) {
   if (!hiz_holds(len, r)) return false;
   uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
@@ -103,22 +102,23 @@ bool occluded(vec3 c, float r, ivec4 box) {
 #endif
 }
 
-// Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
-// splat) surely covers with |c|: each tile whose pixel centres all lie in a disk its silhouette
-// contains, so that the ray through any of them enters it no farther than that.
-void mark_occluder(vec3 c, float r) {
+// Marks the hiz tiles that the sphere (centre c in camera space, len = length(c), radius r;
+// drawn exactly, not a splat) surely covers with |c|: each tile whose pixel centres all lie in a
+// disk its silhouette contains, so that the ray through any of them enters it no farther than
+// that.
+void mark_occluder(vec3 c, float len, float r) {
   RasterParams p = pc.params;
-  float len = length(c);
   // In front of the eye, and not near it.
   if (!hiz_holds(len, r) || c.z <= r) return;
   // An image-plane point (tan units) within s of the centre's projection sees the centre within
   // asin(s) of the ray to it, so the disk of radius 0.99 r / |c| lies inside the silhouette: its
   // rays pass within 0.99 r of the centre. The 1% is far wider than the rounding of the
-  // renderer's hit test (ray_sphere_entry) or of the disk's pixel coordinates here.
+  // renderer's hit test (ray_sphere_entry) or of the disk's pixel coordinates here, which take
+  // pixels_per_tan (square pixels) for the divisions by tan_x and tan_y, where the culling pass
+  // is bound by issuing instructions (docs/performance.md).
   vec2 size = vec2(p.width, p.height);
-  vec2 per_tan = size / (2.0 * vec2(p.tan_x, p.tan_y));
-  float radius = 0.99 * r / len * min(per_tan.x, per_tan.y);
-  vec2 centre = image_point(c) - 0.5;  // in pixel-centre units
+  float radius = 0.99 * r / len * p.pixels_per_tan;
+  vec2 centre = 0.5 * size - 0.5 + vec2(c.x, -c.y) * (p.pixels_per_tan / c.z);  // pixel centres
   if (!finite(centre.x) || !finite(centre.y)) return;
   // The tiles of whole pixels that the disk's box holds (clamped as floats: a centre far off
   // the image has no int); of a big disk only the 16 x 16 around its centre (32 x 32 pixels), so

@@ -11,8 +11,8 @@
 // the host gives the workgroups more particles when there are many (and bins to match).
 //
 // The same passes also sort occlusion culling's survivor list (kBinSurvivors): its spheres
-// are binned by their boxes (footprint_bin, stored in BinOf as they were listed) instead of
-// by their centres, and the order they write holds list slots, which
+// are binned by the bins stored in BinOf as they were listed (store_survivor), and the order
+// they write holds list slots, which
 // rasterize_survivors.comp then draws bin by bin.
 #ifndef VKI_SCREEN_BINS_GLSL
 #define VKI_SCREEN_BINS_GLSL

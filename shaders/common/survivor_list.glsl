@@ -25,20 +25,14 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
   uint index[];
 };
 
-// The screen bin of a footprint: where its box's centre lies. In float maths (pixel_bin), since
-// an integer division is a long sequence on a GPU and nearly every subgroup of the culling pass
-// lists a footprint (docs/performance.md). A centre rounded across a bin's edge changes only the
-// list's order.
-uint footprint_bin(ivec4 box) {
-  return pixel_bin(vec2(uvec2(box.xy) + (uvec2(box.zw - box.xy) >> 1)));
-}
-
-// Lists footprint `f` at `slot`, and its screen bin where the list is to be binned: the binning
-// passes then read 4 bytes a footprint, not its sphere.
-void store_survivor(uint slot, Footprint f) {
+// Lists the sphere of index `index` (centre c in camera space) at `slot`, and its screen bin
+// where the list is to be binned: the binning passes then read 4 bytes a footprint, not its
+// sphere. The bin is where the centre projects (a sphere wholly in front of the eye: it was
+// drawn exactly); a centre rounded across a bin's edge changes only the list's order.
+void store_survivor(uint slot, uint index, vec3 c) {
   RasterParams p = pc.params;
-  if (p.survivor_bin_of != 0ul) BinOf(p.survivor_bin_of).v[slot] = footprint_bin(f.box);
-  Survivors(p.survivors).index[slot] = f.index;
+  if (p.survivor_bin_of != 0ul) BinOf(p.survivor_bin_of).v[slot] = pixel_bin(image_point(c));
+  Survivors(p.survivors).index[slot] = index;
 }
 
 // The footprint listed at `slot`, projected again as pass 1 did (the same maths, so the same box).

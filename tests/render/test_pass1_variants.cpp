@@ -169,6 +169,15 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
        .occlusion_survivors = OcclusionSurvivors::List,
        .marked_runs_every = 1000,
        .cull_streams = 7},
+      // Pass 1 testing one particle a thread, and a number of them that leaves the last
+      // workgroup's batches part empty.
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .cull_batches = 1},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .cull_streams = 3,
+       .cull_batches = 5},
       // The list sorted into screen bins: alone, and beside the particles' own binned order in
       // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
@@ -227,6 +236,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
   EXPECT_THROW(ComputeRasterizer(context(), {.marked_runs_every = kMostMarkedRunsEvery + 1}),
                UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
+  EXPECT_THROW(ComputeRasterizer(context(), {.cull_batches = kMostCullBatches + 1}), UsageError);
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
@@ -263,9 +273,11 @@ TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   Particles p = random_particles((std::min<uint64_t>(limit, 65535) + 1000) * 128, 5);
   for (Sphere& s : p.spheres) s.radius = 0.04;  // ~2 pixels: most hidden
   const FrameRequest r = full_request(p, 40, 30, View::Iso);
+  // One particle a thread, so that the workgroups are as many as the particles' runs of 128.
   RasterOptions options = {.occlusion_culling = OcclusionCulling::On,
                            .occlusion_survivors = OcclusionSurvivors::List,
-                           .cull_streams = 1};
+                           .cull_streams = 1,
+                           .cull_batches = 1};
   const Frame in_order = ComputeRasterizer(context(), options).render(p, r);
   EXPECT_GT(in_order.counts.occluded, p.size() / 4);
   options.cull_streams = 7;
