@@ -304,8 +304,8 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 }
 
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
-// them (rasterize_occluded_list.comp, then its survivors, binned or not, from a second slot; or
-// rasterize_occluded.comp).
+// them (rasterize_occluded_list.comp, cull_batches_ particles a thread, then its survivors,
+// binned or not, from a second slot; or rasterize_occluded.comp).
 void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
                                           const PassChoice& passes, vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];

@@ -24,9 +24,11 @@ layout(constant_id = 6) const uint kCullStreams = 1u;
 // The particles each thread tests (RasterOptions::cull_batches; id 7).
 layout(constant_id = 7) const uint kCullBatches = 1u;
 
-// Each subgroup's kept spheres until it marks and lists them: gl_SubgroupSize may wait, and one
-// batch may bring as many more. Centre and radius (negative: large, handed to pass 2 already,
-// so only marked), and index.
+// Each subgroup's kept spheres until it marks and lists them: up to gl_SubgroupSize - 1 may wait,
+// and one batch may bring gl_SubgroupSize more. The pass assumes full subgroups, which devices
+// give a workgroup whose size (128) is a multiple of the subgroup size, though Vulkan promises it
+// only for SPIR-V 1.6 or with VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT. Centre
+// and radius (negative: large, handed to pass 2 already, so only marked), and index.
 shared vec4 queued_sphere[2u * 128u];
 shared uint queued_index[2u * 128u];
 // The workgroup's counts: skipped and culled, large and splats (16 bits each), occluded.
@@ -72,9 +74,8 @@ void main() {
   [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
     uint slot = first + batch * 128u;
     Footprint f;
-    float len;
     ParticleTests t;
-    bool kept = test_particle(slot, slot < p.count, f, len, t);
+    bool kept = test_particle(slot, slot < p.count, f, t);
     rare += subgroupAdd(uint(t.skipped) | uint(t.culled) << 16u);
     rarer += subgroupAdd(uint(t.large) | uint(t.splatted) << 16u);
     hiddens += subgroupBallotBitCount(subgroupBallot(t.hidden));

@@ -5,8 +5,9 @@
 // large_threshold pixels itself, and hands bigger ones to pass 2 (rasterize_large.comp) as work
 // items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over hundreds of
 // workgroups. If the item list is full the particle goes to the whole-particle list instead (one
-// workgroup for all its pixels). Called in uniform control flow (it counts per subgroup); `slot` is
-// the particle's place in pass 1's order.
+// workgroup for all its pixels). classify_particle is called in uniform control flow (it counts
+// per subgroup); test_particle, which counts nothing, is the culling pass's
+// (rasterize_occluded_list.comp). `slot` is the particle's place in pass 1's order.
 #ifndef VKI_DRAW_PARTICLE_GLSL
 #define VKI_DRAW_PARTICLE_GLSL
 
@@ -40,9 +41,9 @@ struct ParticleTests {
   bool hidden;    // behind the hiz marks
 };
 
-// Tests the particle of `slot`, drawing it where it is a splat; true, with its footprint and
-// the length of its centre, if it is left to draw. Counts nothing.
-bool test_particle(uint slot, bool in_range, out Footprint f, out float len, out ParticleTests t) {
+// Tests the particle of `slot`, drawing it where it is a splat; true, with its footprint, if it
+// is left to draw. Counts nothing.
+bool test_particle(uint slot, bool in_range, out Footprint f, out ParticleTests t) {
   RasterParams p = pc.params;
   // The particle: the slot's own, or in screen-binned order the one sorted there
   // (common/screen_bins.glsl).
@@ -61,9 +62,8 @@ bool test_particle(uint slot, bool in_range, out Footprint f, out float len, out
   }
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
-  len = length(c);  // one length for the test and the marks
   bool hidden = p.occlusion_pass == kOcclusionCulled && drawn && !splat_done && !large &&
-                occluded(c, len, sphere.w, box);
+                occluded(c, length(c), sphere.w, box);
   t = ParticleTests(in_range && !valid, valid && !drawn, large, splatted, hidden);
   f = Footprint(index, sphere.w, c, box, large);
   return drawn && !splat_done && !hidden;
@@ -71,9 +71,8 @@ bool test_particle(uint slot, bool in_range, out Footprint f, out float len, out
 
 // Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.
 bool classify_particle(uint slot, bool in_range, out Footprint f) {
-  float len;
   ParticleTests t;
-  bool kept = test_particle(slot, in_range, f, len, t);
+  bool kept = test_particle(slot, in_range, f, t);
   // Count per subgroup, one atomic each, while control flow is still uniform.
   uint skipped = subgroupBallotBitCount(subgroupBallot(t.skipped));
   uint culled = subgroupBallotBitCount(subgroupBallot(t.culled));

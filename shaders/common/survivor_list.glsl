@@ -27,8 +27,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer Survivors {
 
 // Lists the sphere of index `index` (centre c in camera space) at `slot`, and its screen bin
 // where the list is to be binned: the binning passes then read 4 bytes a footprint, not its
-// sphere. The bin is where the centre projects (a sphere wholly in front of the eye: it was
-// drawn exactly); a centre rounded across a bin's edge changes only the list's order.
+// sphere. The bin is where the centre projects; a centre rounded across a bin's edge changes only
+// the list's order, and one at or behind the eye plane (a sphere crossing it, listed where the
+// whole image is below large_threshold) projects to a non-finite point, which pixel_bin's clamps
+// take to some bin.
 void store_survivor(uint slot, uint index, vec3 c) {
   RasterParams p = pc.params;
   if (p.survivor_bin_of != 0ul) BinOf(p.survivor_bin_of).v[slot] = pixel_bin(image_point(c));
