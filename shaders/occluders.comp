@@ -24,5 +24,5 @@ void main() {
   vec4 sphere = Spheres(p.spheres).s[index];
   if (!sphere_valid(sphere)) return;
   vec3 c = camera_center(sphere);
-  if (!splat_rule(c, sphere.w)) mark_occluder(c, length(c), sphere.w);
+  if (!splat_rule(c, sphere.w)) mark_occluder(c, sphere.w);
 }

@@ -40,8 +40,7 @@ void mark_and_list(uint at, bool holds) {
   RasterParams p = pc.params;
   vec4 sphere = holds ? queued_sphere[at] : vec4(0.0);
   uint index = holds ? queued_index[at] : 0u;
-  if (holds && p.occlusion_pass == kOcclusionCulled)
-    mark_occluder(sphere.xyz, length(sphere.xyz), abs(sphere.w));
+  if (holds && p.occlusion_pass == kOcclusionCulled) mark_occluder(sphere.xyz, abs(sphere.w));
   bool listed = holds && sphere.w > 0.0;
   uvec4 ballot = subgroupBallot(listed);
   uint appended = subgroupBallotBitCount(ballot), first = 0u;

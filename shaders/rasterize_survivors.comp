@@ -22,7 +22,7 @@ void main() {
   uint hidden = 0u;
   for (uint slot = thread; slot < listed; slot += lanes) {
     Footprint f = load_survivor(p.order != 0ul ? Order(p.order).v[slot] : slot);
-    if (occluded(f.c, length(f.c), f.radius, f.box)) {
+    if (occluded(f.c, f.radius, f.box)) {
       ++hidden;
     } else {
       draw_footprint(f);

@@ -63,7 +63,7 @@ bool test_particle(uint slot, bool in_range, out Footprint f, out ParticleTests 
   uint area = drawn && !splat_done ? uint(box.z - box.x + 1) * uint(box.w - box.y + 1) : 0u;
   bool large = area > p.large_threshold;
   bool hidden = p.occlusion_pass == kOcclusionCulled && drawn && !splat_done && !large &&
-                occluded(c, length(c), sphere.w, box);
+                occluded(c, sphere.w, box);
   t = ParticleTests(in_range && !valid, valid && !drawn, large, splatted, hidden);
   f = Footprint(index, sphere.w, c, box, large);
   return drawn && !splat_done && !hidden;

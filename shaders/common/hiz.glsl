@@ -61,13 +61,14 @@ uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
   return max(max(kept.x, kept.y), max(kept.z, kept.w));
 }
 
-// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, len =
-// length(c), radius r, pixel box `box`) lies entirely beyond the mark of every hiz tile its box
-// touches, so that it cannot win any pixel. Its nearest point is |c| - r away; every entry distance
-// ray_sphere_entry computes is at least that, less rounding of a few ulps, and the margin below is
-// far wider. Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are
-// drawn as they are.
-bool occluded(vec3 c, float len, float r, ivec4 box) {
+// Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
+// pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
+// cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
+// computes is at least that, less rounding of a few ulps, and the margin below is far wider.
+// Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
+// they are.
+bool occluded(vec3 c, float r, ivec4 box) {
+  float len = length(c);
   if (!hiz_holds(len, r)) return false;
   uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
@@ -102,12 +103,12 @@ bool occluded(vec3 c, float len, float r, ivec4 box) {
 #endif
 }
 
-// Marks the hiz tiles that the sphere (centre c in camera space, len = length(c), radius r;
-// drawn exactly, not a splat) surely covers with |c|: each tile whose pixel centres all lie in a
-// disk its silhouette contains, so that the ray through any of them enters it no farther than
-// that.
-void mark_occluder(vec3 c, float len, float r) {
+// Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
+// splat) surely covers with |c|: each tile whose pixel centres all lie in a disk its silhouette
+// contains, so that the ray through any of them enters it no farther than that.
+void mark_occluder(vec3 c, float r) {
   RasterParams p = pc.params;
+  float len = length(c);
   // In front of the eye, and not near it.
   if (!hiz_holds(len, r) || c.z <= r) return;
   // An image-plane point (tan units) within s of the centre's projection sees the centre within
