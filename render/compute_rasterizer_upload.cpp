@@ -31,7 +31,8 @@ void ComputeRasterizer::check_request(const FrameRequest& request) const {
 }
 
 uint64_t ComputeRasterizer::chunk_particles() const {
-  const uint64_t most = context_.info().max_memory_allocation_size / (4 * sizeof(float));
+  const uint64_t most = std::min(context_.info().max_memory_allocation_size / (4 * sizeof(float)),
+                                 kMostChunkParticles);
   return options_.chunk_particles ? std::min(options_.chunk_particles, most) : most;
 }
 

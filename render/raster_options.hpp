@@ -83,6 +83,7 @@ struct RasterOptions {
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
+                                     // (at most kMostChunkParticles)
   // Where occlusion culling lists its survivors, the marks of its first pass come from one run
   // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
   // cull_streams places of the input at once, each of its threads testing cull_batches particles
@@ -92,7 +93,12 @@ struct RasterOptions {
   uint32_t cull_batches = 0;
 };
 constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8;
-constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 16;
+constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
 constexpr uint32_t kMostCullBatches = 256;  // a workgroup's counts of each kind fit 16 bits
+// The particles of one buffer: the culling pass spreads a chunk over its streams in 32-bit
+// arithmetic, in runs of up to kMostCullStreams x 128 x kMostCullBatches (2^27) particles, so
+// the chunk rounded up to them stays below 2^32.
+constexpr uint64_t kMostChunkParticles = (uint64_t{1} << 32) - (uint64_t{1} << 27);
+static_assert(uint64_t{kMostCullStreams} * 128 * kMostCullBatches <= uint64_t{1} << 27);
 
 }  // namespace vki
