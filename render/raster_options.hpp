@@ -94,11 +94,14 @@ struct RasterOptions {
 };
 constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
-constexpr uint32_t kMostCullBatches = 256;  // a workgroup's counts of each kind fit 16 bits
-// The particles of one buffer: the culling pass spreads a chunk over its streams in 32-bit
-// arithmetic, in runs of up to kMostCullStreams x 128 x kMostCullBatches (2^27) particles, so
-// the chunk rounded up to them stays below 2^32.
-constexpr uint64_t kMostChunkParticles = (uint64_t{1} << 32) - (uint64_t{1} << 27);
-static_assert(uint64_t{kMostCullStreams} * 128 * kMostCullBatches <= uint64_t{1} << 27);
+// The culling pass queues the index of every particle a thread tests (4 bytes each, 8 KiB a
+// workgroup at most), and sums its counts of each kind in 16 bits.
+constexpr uint32_t kMostCullBatches = 16;
+// The particles of one buffer: the culling pass queues their indices with the top bit free
+// (rasterize_occluded_list.comp), and spreads a chunk over its streams in 32-bit arithmetic, in
+// runs of up to kMostCullStreams x 128 x kMostCullBatches particles, which the chunk rounded up
+// to them must stay below 2^32 for.
+constexpr uint64_t kMostChunkParticles = uint64_t{1} << 31;
+static_assert(uint64_t{kMostCullStreams} * 128 * kMostCullBatches <= uint64_t{1} << 30);
 
 }  // namespace vki

@@ -2,11 +2,11 @@
 // Compute rasterizer, pass 1 with occlusion culling on GPUs, after the first hiz marks
 // (raster_params.glsl): each thread tests kCullBatches particles, one batch of its workgroup's
 // 128 after another, in input or screen-binned order. The spheres it keeps wait in their
-// subgroup's queue until a subgroup's worth has come; then every lane marks the hiz with one
-// and appends its small footprint to the survivor list, which rasterize_survivors.comp tests
-// again and draws with every lane busy (large ones go to pass 2 as they are found). Marking as
-// found ran the marks with one or two lanes of 32 in most subgroups: this pass is bound by
-// issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel loop is
+// subgroup's queue until its last batch; then the subgroup marks the hiz with them and appends
+// their small footprints to the survivor list, which rasterize_survivors.comp tests again and
+// draws with every lane busy (large ones go to pass 2 as they are found), each lane one sphere.
+// Marking as found ran the marks with one or two lanes of 32 in most subgroups: this pass is
+// bound by issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel loop is
 // in this pipeline, whose registers would limit the workgroups that hide its reads' latency.
 // Each subgroup sums its counts over its batches, and the workgroup adds them to the counters
 // once.
@@ -24,13 +24,14 @@ layout(constant_id = 6) const uint kCullStreams = 1u;
 // The particles each thread tests (RasterOptions::cull_batches; id 7).
 layout(constant_id = 7) const uint kCullBatches = 1u;
 
-// Each subgroup's kept spheres until it marks and lists them: up to gl_SubgroupSize - 1 may wait,
-// and one batch may bring gl_SubgroupSize more. The pass assumes full subgroups, which devices
-// give a workgroup whose size (128) is a multiple of the subgroup size, though Vulkan promises it
-// only for SPIR-V 1.6 or with VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT. Centre
-// and radius (negative: large, handed to pass 2 already, so only marked), and index.
-shared vec4 queued_sphere[2u * 128u];
-shared uint queued_index[2u * 128u];
+// Each subgroup's kept spheres until it marks and lists them after its last batch (up to
+// gl_SubgroupSize a batch): the marks and the list's slots then run outside the batches' loop,
+// whose registers they would raise. Their indices, the top bit set where large (handed to pass 2
+// already, so only marked): a chunk holds at most 2^31 particles (kMostChunkParticles). The pass assumes full subgroups, which devices give a workgroup whose size (128)
+// is a multiple of the subgroup size, though Vulkan promises it only for SPIR-V 1.6 or with
+// VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT.
+shared uint queued_index[128u * kCullBatches];
+const uint kQueuedLarge = 0x80000000u;
 // The workgroup's counts: skipped and culled, large and splats (16 bits each), occluded.
 shared uint group_counts[3];
 
@@ -38,15 +39,17 @@ shared uint group_counts[3];
 // the lane holds one. In uniform control flow: the list's slots are taken once a subgroup.
 void mark_and_list(uint at, bool holds) {
   RasterParams p = pc.params;
-  vec4 sphere = holds ? queued_sphere[at] : vec4(0.0);
-  uint index = holds ? queued_index[at] : 0u;
-  if (holds && p.occlusion_pass == kOcclusionCulled) mark_occluder(sphere.xyz, abs(sphere.w));
-  bool listed = holds && sphere.w > 0.0;
+  uint item = holds ? queued_index[at] : 0u, index = item & ~kQueuedLarge;
+  // Read again (a cache hit: it was read a few batches ago) rather than kept in shared memory.
+  vec4 sphere = holds ? Spheres(p.spheres).s[index] : vec4(0.0);
+  vec3 c = camera_center(sphere);
+  if (holds && p.occlusion_pass == kOcclusionCulled) mark_occluder(c, sphere.w);
+  bool listed = holds && (item & kQueuedLarge) == 0u;
   uvec4 ballot = subgroupBallot(listed);
   uint appended = subgroupBallotBitCount(ballot), first = 0u;
   if (subgroupElect() && appended > 0u) first = atomicAdd(Survivors(p.survivors).count, appended);
   uint slot = subgroupBroadcastFirst(first) + subgroupBallotExclusiveBitCount(ballot);
-  if (listed) store_survivor(slot, index, sphere.xyz);
+  if (listed) store_survivor(slot, index, c);
 }
 
 void main() {
@@ -65,7 +68,7 @@ void main() {
   if (gl_LocalInvocationID.x < 3u) group_counts[gl_LocalInvocationID.x] = 0u;
   barrier();
 
-  uint queue = gl_SubgroupID * 2u * gl_SubgroupSize, queued = 0u;
+  uint queue = gl_SubgroupID * gl_SubgroupSize * kCullBatches, queued = 0u;
   uint rare = 0u, rarer = 0u, hiddens = 0u;
   // The batches' count known only at run time, and the loop not unrolled: so built, the pass took
   // 2.33 ms at 100M on an H200, where with the constant count it took 2.51 (docs/performance.md).
@@ -82,21 +85,14 @@ void main() {
     uvec4 ballot = subgroupBallot(kept);
     if (kept) {
       uint at = queue + queued + subgroupBallotExclusiveBitCount(ballot);
-      queued_sphere[at] = vec4(f.c, f.large ? -f.radius : f.radius);
-      queued_index[at] = f.index;
+      queued_index[at] = f.large ? f.index | kQueuedLarge : f.index;
     }
     queued += subgroupBallotBitCount(ballot);
-    if (queued >= gl_SubgroupSize) {
-      // The last subgroup's worth, every lane one: written by other lanes, read after the
-      // barrier, and read before the next batch writes over them.
-      queued -= gl_SubgroupSize;
-      subgroupBarrier();
-      mark_and_list(queue + queued + gl_SubgroupInvocationID, true);
-      subgroupBarrier();
-    }
   }
+  // Written by other lanes: read after the barrier, a subgroup's worth at a time.
   subgroupBarrier();
-  mark_and_list(queue + gl_SubgroupInvocationID, gl_SubgroupInvocationID < queued);
+  [[dont_unroll]] for (uint done = 0u; done < queued; done += gl_SubgroupSize) mark_and_list(
+      queue + done + gl_SubgroupInvocationID, done + gl_SubgroupInvocationID < queued);
 
   if (subgroupElect()) {
     if (rare > 0u) atomicAdd(group_counts[0], rare);

@@ -132,9 +132,11 @@ uint pixel_bin(vec2 pixel) {
 // The unit ray through the center of pixel (i, j), in camera space.
 vec3 pixel_ray(int i, int j) {
   RasterParams p = pc.params;
-  float ndc_x = (2.0 * (float(i) + 0.5)) / float(p.width) - 1.0;
-  float ndc_y = 1.0 - (2.0 * (float(j) + 0.5)) / float(p.height);
-  return normalize(vec3(ndc_x * p.tan_x, ndc_y * p.tan_y, 1.0));
+  // The image-plane point in tan units, by one multiply an axis: the pixel's offset from the
+  // image's centre over pixels_per_tan (square pixels), whose reciprocal is the same for every
+  // pixel of a footprint's loop, where two divisions a pixel cost instructions.
+  vec2 at = (vec2(i, j) + 0.5 - 0.5 * vec2(p.width, p.height)) * (1.0 / p.pixels_per_tan);
+  return normalize(vec3(at.x, -at.y, 1.0));
 }
 
 // Distance along unit ray d to where it enters the sphere (c, r), or -1 if it misses or enters
