@@ -6,10 +6,10 @@
 // their small footprints to the survivor list, which rasterize_survivors.comp tests again and
 // draws with every lane busy (large ones go to pass 2 as they are found), each lane one sphere.
 // Marking as found ran the marks with one or two lanes of 32 in most subgroups: this pass is
-// bound by issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel loop is
-// in this pipeline, whose registers would limit the workgroups that hide its reads' latency.
-// Each subgroup sums its counts over its batches, and the workgroup adds them to the counters
-// once.
+// bound by issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel
+// loop is in this pipeline, whose registers would limit the workgroups that hide its reads'
+// latency. Each subgroup sums its counts over its batches, and the workgroup adds them to the
+// counters once.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 
@@ -27,8 +27,9 @@ layout(constant_id = 7) const uint kCullBatches = 1u;
 // Each subgroup's kept spheres until it marks and lists them after its last batch (up to
 // gl_SubgroupSize a batch): the marks and the list's slots then run outside the batches' loop,
 // whose registers they would raise. Their indices, the top bit set where large (handed to pass 2
-// already, so only marked): a chunk holds at most 2^31 particles (kMostChunkParticles). The pass assumes full subgroups, which devices give a workgroup whose size (128)
-// is a multiple of the subgroup size, though Vulkan promises it only for SPIR-V 1.6 or with
+// already, so only marked): a chunk holds at most 2^31 particles (kMostChunkParticles). The pass
+// assumes full subgroups, which devices give a workgroup whose size (128) is a multiple of the
+// subgroup size, though Vulkan promises it only for SPIR-V 1.6 or with
 // VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT.
 shared uint queued_index[128u * kCullBatches];
 const uint kQueuedLarge = 0x80000000u;
