@@ -32,7 +32,7 @@
 namespace vki::apps {
 namespace {
 
-std::unique_ptr<DemoRanks> open_ranks(bool async) {
+std::unique_ptr<DemoRanks> open_ranks([[maybe_unused]] bool async) {  // unused without MPI
 #ifdef VKINSITU_HAVE_MPI
   if (composite::launched_by_mpi()) return mpi_ranks(async);
 #endif
