@@ -25,6 +25,7 @@ struct Camera {
 struct CameraBasis {
   glm::dvec3 right, up, forward;
   double tan_x, tan_y;  // half extents of the image plane at distance 1
+                        // (square pixels: the shaders' pixel_ray and marks take them so)
 };
 
 // Throws UsageError for a degenerate camera (eye at target, up parallel to the view, bad fov).

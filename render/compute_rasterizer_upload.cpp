@@ -145,10 +145,16 @@ void ComputeRasterizer::use_shared(const SharedSpheres& shared, const FrameReque
                                          << shared.count << " float32 values");
   VKI_REQUIRE(shared.count < UINT32_MAX, UsageError,
               shared.count << " shared particles: at most " << UINT32_MAX - 1 << " per frame");
-  prepare(request, shared.count, shared.count, frame);
+  // Read in place, in pieces of at most chunk_particles() (kMostChunkParticles in one buffer).
+  const uint64_t per_chunk = chunk_particles();
+  prepare(request, shared.count, std::min(shared.count, per_chunk), frame);
   scalar_range_ = shared.scalar_range;
-  chunks_ = {{shared.spheres->address(), shared.scalars ? shared.scalars->address() : 0, 0, 0,
-              shared.count}};
+  chunks_.clear();
+  for (uint64_t first = 0; first == 0 || first < shared.count; first += per_chunk) {
+    const uint64_t scalars = shared.scalars ? shared.scalars->address() + first * sizeof(float) : 0;
+    chunks_.push_back({shared.spheres->address() + first * 4 * sizeof(float), scalars, 0, first,
+                       std::min(per_chunk, shared.count - first)});
+  }
   // The shaders subtract `origin` from every position: the eye, in the buffer's frame.
   origin_ = glm::vec3(request.camera.eye - shared.origin);
 }

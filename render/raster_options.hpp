@@ -83,7 +83,8 @@ struct RasterOptions {
   bool exportable_keys = false;      // keys in memory CUDA can import (cuda_interop/)
   uint32_t large_tile_capacity = 0;  // tile work items of the large pass; 0: from the image size
   uint64_t chunk_particles = 0;      // particles per buffer; 0: as many as one allocation holds
-                                     // (at most kMostChunkParticles)
+                                     // (at most kMostChunkParticles); shared buffers are read
+                                     // in pieces of as many
   // Where occlusion culling lists its survivors, the marks of its first pass come from one run
   // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
   // cull_streams places of the input at once, each of its threads testing cull_batches particles
@@ -94,14 +95,16 @@ struct RasterOptions {
 };
 constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
-// The culling pass queues the index of every particle a thread tests (4 bytes each, 8 KiB a
-// workgroup at most), and sums its counts of each kind in 16 bits.
+// The culling pass keeps room to queue the index of every particle a thread tests (4 bytes
+// each, 8 KiB a workgroup at most), and sums its counts of each kind in 16 bits.
 constexpr uint32_t kMostCullBatches = 16;
 // The particles of one buffer: the culling pass queues their indices with the top bit free
 // (rasterize_occluded_list.comp), and spreads a chunk over its streams in 32-bit arithmetic, in
 // runs of up to kMostCullStreams x 128 x kMostCullBatches particles, which the chunk rounded up
 // to them must stay below 2^32 for.
 constexpr uint64_t kMostChunkParticles = uint64_t{1} << 31;
-static_assert(uint64_t{kMostCullStreams} * 128 * kMostCullBatches <= uint64_t{1} << 30);
+static_assert(kMostChunkParticles <= uint64_t{1} << 31 &&
+              kMostChunkParticles + uint64_t{kMostCullStreams} * 128 * kMostCullBatches <
+                  uint64_t{1} << 32);
 
 }  // namespace vki

@@ -401,6 +401,18 @@ TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
   rasterizer.read_ids(f);
   EXPECT_EQ(f.counts.input, p.size());
   expect_matches_reference("shared_buffer", f, p, r);
+  // Read in pieces (as a buffer of more than kMostChunkParticles is): the same frame.
+  auto draw = [&](ComputeRasterizer& one) {
+    Frame frame;
+    one.use_shared({&spheres, &values, p.size(), origin, scalar_range(r.style, p)}, r, frame);
+    one.render_keys(r, Payload::Color, frame);
+    one.resolve(r, frame);
+    one.render_keys(r, Payload::Id, frame);
+    one.read_ids(frame);
+    return frame;
+  };
+  ComputeRasterizer pieces(context(), {.chunk_particles = 1000});
+  expect_same_frame(draw(pieces), draw(rasterizer));
   SharedSpheres too_small{&spheres, nullptr, p.size() + 1, origin};
   EXPECT_THROW(rasterizer.use_shared(too_small, r, f), UsageError);
 }

@@ -287,5 +287,23 @@ TEST_F(ComputeRasterizerTest, CullStreamsReadEveryParticleOnce) {
   EXPECT_EQ(streamed.counts.occluded, in_order.counts.occluded);
 }
 
+// Where pass 1 keeps nearly every sphere, each subgroup's queue fills nearly to its end (close
+// to a subgroup's worth every batch, over the most batches a thread): every kept sphere is
+// still marked and drawn, the large one handed to pass 2 too.
+TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
+  auto [name, p, r] = variant_scene(0.15);  // about a pixel across: few hidden
+  r.width = 640;
+  r.height = 480;
+  r.quality = Quality::Exact;
+  RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
+                      .occlusion_survivors = OcclusionSurvivors::List,
+                      .cull_batches = kMostCullBatches};
+  RasterOptions off = on;
+  off.occlusion_culling = OcclusionCulling::Off;
+  const Frame culled = ComputeRasterizer(context(), on).render(p, r);
+  EXPECT_GT(culled.counts.in_view() - culled.counts.occluded, p.size() * 8 / 10);  // kept
+  expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
+}
+
 }  // namespace
 }  // namespace vki::test
