@@ -392,16 +392,6 @@ TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
   values.upload(std::as_bytes(std::span(scalars)));
   FrameRequest r = full_request(p, 96, 72, View::Iso);
   r.style.color_by = ColorBy::Scalar;
-  ComputeRasterizer rasterizer(context());
-  Frame f;
-  rasterizer.use_shared({&spheres, &values, p.size(), origin, scalar_range(r.style, p)}, r, f);
-  rasterizer.render_keys(r, Payload::Color, f);
-  rasterizer.resolve(r, f);
-  rasterizer.render_keys(r, Payload::Id, f);
-  rasterizer.read_ids(f);
-  EXPECT_EQ(f.counts.input, p.size());
-  expect_matches_reference("shared_buffer", f, p, r);
-  // Read in pieces (as a buffer of more than kMostChunkParticles is): the same frame.
   auto draw = [&](ComputeRasterizer& one) {
     Frame frame;
     one.use_shared({&spheres, &values, p.size(), origin, scalar_range(r.style, p)}, r, frame);
@@ -411,8 +401,13 @@ TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
     one.read_ids(frame);
     return frame;
   };
+  ComputeRasterizer rasterizer(context());
+  Frame f = draw(rasterizer);
+  EXPECT_EQ(f.counts.input, p.size());
+  expect_matches_reference("shared_buffer", f, p, r);
+  // Read in pieces (as a buffer of more than kMostChunkParticles is): the same frame.
   ComputeRasterizer pieces(context(), {.chunk_particles = 1000});
-  expect_same_frame(draw(pieces), draw(rasterizer));
+  expect_same_frame(draw(pieces), f);
   SharedSpheres too_small{&spheres, nullptr, p.size() + 1, origin};
   EXPECT_THROW(rasterizer.use_shared(too_small, r, f), UsageError);
 }
