@@ -36,6 +36,14 @@ uint64_t hiz_bytes(const FrameRequest& request) {
   const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
   return uint64_t{hiz_blocks_x(request)} * down * 4 * sizeof(uint32_t);
 }
+// With the survivor list, the marks and their two dilations (shaders/hiz_dilate.comp).
+constexpr uint64_t kDilatedHizCopies = 3;
+// hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
+uint64_t dilate_groups(const FrameRequest& request) {
+  const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2;
+  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide * 2;
+  return (across + 15) / 16 * ((down + 7) / 8);
+}
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
 uint64_t survivor_list_bytes(uint64_t chunk) { return 16 + chunk * sizeof(uint32_t); }
@@ -139,9 +147,11 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
         &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
                           sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
-    if (list)
+    if (list) {
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
+      dilate_pass_ = &context.pipeline(shaders::hiz_dilate(), sizeof(uint64_t));
+    }
     if (list && survivors != OcclusionSurvivors::List) {
       const std::vector<uint32_t> survivors{0, 0, 1};  // kBinSurvivors (screen_bins.glsl)
       survivor_count_pass_ =
@@ -217,7 +227,7 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
   if (!occluded_pass_) return 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
-  return hiz_bytes(request) + list + order;
+  return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1) + list + order;
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -319,6 +329,11 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
+    if (dilate_pass_) {
+      const vk::Grid dilated = vk::grid_for(dilate_groups_, max_groups);
+      dilate_pass_->dispatch(cb, &params, dilated.x, dilated.y);
+      vk::compute_to_compute_barrier(cb);
+    }
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
     // As many workgroups as the list pass's streams hold, of cull_batches_ particles a thread
     // (rasterize_occluded_list.comp; one stream and one batch where it has none).
@@ -401,7 +416,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
-    vk::reserve(context_, hiz_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, hiz_, hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1),
+                vk::MemoryIntent::DeviceLocal);
+    dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
     if (survivors_pass_) {
       vk::reserve(context_, survivors_, survivor_list_bytes(largest_chunk_),

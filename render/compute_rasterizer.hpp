@@ -120,6 +120,8 @@ class ComputeRasterizer {
   uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   uint32_t cull_batches_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
+  const vk::ComputePipeline* dilate_pass_ = nullptr;     // and dilates the first marks for it
+  uint64_t dilate_groups_ = 0;                           // dilate_pass_'s, for this frame's size
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only

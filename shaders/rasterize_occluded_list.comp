@@ -1,10 +1,11 @@
 #version 460
 // Compute rasterizer, pass 1 with occlusion culling on GPUs, after the first hiz marks
-// (raster_params.glsl): each thread tests kCullBatches particles, one batch of its workgroup's
-// 128 after another, in input or screen-binned order. The spheres it keeps wait in their
-// subgroup's queue until its last batch; then the subgroup marks the hiz with them and appends
-// their small footprints to the survivor list, which rasterize_survivors.comp tests again and
-// draws with every lane busy (large ones go to pass 2 as they are found), each lane one sphere.
+// (raster_params.glsl) and their dilation (hiz_dilate.comp): each thread tests kCullBatches
+// particles, one batch of its workgroup's 128 after another, in input or screen-binned order,
+// first against one word of the dilated marks. The spheres that leaves wait in their subgroup's
+// queue until its last batch; then the subgroup tests them exactly, marks the hiz with those it
+// keeps and appends their small footprints to the survivor list, which rasterize_survivors.comp
+// tests again and draws with every lane busy (large ones go to pass 2), each lane one sphere.
 // Marking as found ran the marks with one or two lanes of 32 in most subgroups: this pass is
 // bound by issuing instructions (docs/performance.md). It draws only splats: no footprint's pixel
 // loop is in this pipeline, whose registers would limit the workgroups that hide its reads'
@@ -71,29 +72,50 @@ void main() {
 
   uint queue = gl_SubgroupID * gl_SubgroupSize * kCullBatches, queued = 0u;
   uint rare = 0u, rarer = 0u, hiddens = 0u;
+  // First the one-load test of the dilated marks (dilated_hidden), before the box: it hides most
+  // spheres, and what it leaves waits in the queue for the exact test with every lane busy.
   // The batches' count known only at run time, and the loop not unrolled: so built, the pass took
   // 2.33 ms at 100M on an H200, where with the constant count it took 2.51 (docs/performance.md).
   uint batches = along < stream_groups ? kCullBatches : 0u;
   [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
     uint slot = first + batch * 128u;
+    vec4 sphere;
+    uint index = slot_particle(slot, slot < p.count, sphere);
+    bool valid = slot < p.count && sphere_valid(sphere);
+    bool hidden = valid && dilated_hidden(camera_center(sphere), sphere.w);
+    rare += subgroupBallotBitCount(subgroupBallot(slot < p.count && !valid));
+    hiddens += subgroupBallotBitCount(subgroupBallot(hidden));
+    bool left = valid && !hidden;
+    uvec4 ballot = subgroupBallot(left);
+    if (left) queued_index[queue + queued + subgroupBallotExclusiveBitCount(ballot)] = index;
+    queued += subgroupBallotBitCount(ballot);
+  }
+  // The exact test of what is left, a subgroup's worth at a time; what it keeps goes back into the
+  // queue over the entries already read.
+  uint kept = 0u;
+  subgroupBarrier();
+  [[dont_unroll]] for (uint done = 0u; done < queued; done += gl_SubgroupSize) {
+    bool holds = done + gl_SubgroupInvocationID < queued;
+    uint index = holds ? queued_index[queue + done + gl_SubgroupInvocationID] : 0u;
+    subgroupBarrier();  // every lane has read its entry before the kept are written
+    vec4 sphere = holds ? Spheres(p.spheres).s[index] : vec4(0.0);
     Footprint f;
     ParticleTests t;
-    bool kept = test_particle(slot, slot < p.count, f, t);
-    rare += subgroupAdd(uint(t.skipped) | uint(t.culled) << 16u);
+    bool keep = test_sphere(index, sphere, holds, f, t);
+    rare += subgroupAdd(uint(t.culled) << 16u);
     rarer += subgroupAdd(uint(t.large) | uint(t.splatted) << 16u);
     hiddens += subgroupBallotBitCount(subgroupBallot(t.hidden));
-    if (kept && f.large) hand_to_large_pass(f);
-    uvec4 ballot = subgroupBallot(kept);
-    if (kept) {
-      uint at = queue + queued + subgroupBallotExclusiveBitCount(ballot);
-      queued_index[at] = f.large ? f.index | kQueuedLarge : f.index;
-    }
-    queued += subgroupBallotBitCount(ballot);
+    if (keep && f.large) hand_to_large_pass(f);
+    uvec4 ballot = subgroupBallot(keep);
+    if (keep)
+      queued_index[queue + kept + subgroupBallotExclusiveBitCount(ballot)] =
+          f.large ? index | kQueuedLarge : index;
+    kept += subgroupBallotBitCount(ballot);
   }
   // Written by other lanes: read after the barrier, a subgroup's worth at a time.
   subgroupBarrier();
-  [[dont_unroll]] for (uint done = 0u; done < queued; done += gl_SubgroupSize) mark_and_list(
-      queue + done + gl_SubgroupInvocationID, done + gl_SubgroupInvocationID < queued);
+  [[dont_unroll]] for (uint done = 0u; done < kept; done += gl_SubgroupSize)
+      mark_and_list(queue + done + gl_SubgroupInvocationID, done + gl_SubgroupInvocationID < kept);
 
   if (subgroupElect()) {
     if (rare > 0u) atomicAdd(group_counts[0], rare);

@@ -6,7 +6,7 @@
 // items of kTilesPerItem tiles each, so a footprint of a million pixels is spread over hundreds of
 // workgroups. If the item list is full the particle goes to the whole-particle list instead (one
 // workgroup for all its pixels). classify_particle is called in uniform control flow (it counts
-// per subgroup); test_particle, which counts nothing, is the culling pass's
+// per subgroup); test_sphere, which counts nothing, is the culling pass's
 // (rasterize_occluded_list.comp). `slot` is the particle's place in pass 1's order.
 #ifndef VKI_DRAW_PARTICLE_GLSL
 #define VKI_DRAW_PARTICLE_GLSL
@@ -41,14 +41,10 @@ struct ParticleTests {
   bool hidden;    // behind the hiz marks
 };
 
-// Tests the particle of `slot`, drawing it where it is a splat; true, with its footprint, if it
-// is left to draw. Counts nothing.
-bool test_particle(uint slot, bool in_range, out Footprint f, out ParticleTests t) {
+// Particle `index`, `sphere` (none where !in_range): tests it, drawing it where it is a splat;
+// true, with its footprint, if it is left to draw. Counts nothing.
+bool test_sphere(uint index, vec4 sphere, bool in_range, out Footprint f, out ParticleTests t) {
   RasterParams p = pc.params;
-  // The particle: the slot's own, or in screen-binned order the one sorted there
-  // (common/screen_bins.glsl).
-  uint index = in_range && p.order != 0ul ? Order(p.order).v[slot] : slot;
-  vec4 sphere = in_range ? Spheres(p.spheres).s[index] : vec4(0.0);
   bool valid = in_range && sphere_valid(sphere);
   vec3 c;
   ivec4 box;
@@ -67,6 +63,22 @@ bool test_particle(uint slot, bool in_range, out Footprint f, out ParticleTests 
   t = ParticleTests(in_range && !valid, valid && !drawn, large, splatted, hidden);
   f = Footprint(index, sphere.w, c, box, large);
   return drawn && !splat_done && !hidden;
+}
+
+// The particle of pass 1's `slot`: its own, or in screen-binned order the one sorted there
+// (common/screen_bins.glsl), and its sphere.
+uint slot_particle(uint slot, bool in_range, out vec4 sphere) {
+  RasterParams p = pc.params;
+  uint index = in_range && p.order != 0ul ? Order(p.order).v[slot] : slot;
+  sphere = in_range ? Spheres(p.spheres).s[index] : vec4(0.0);
+  return index;
+}
+
+// test_sphere for the particle of `slot`.
+bool test_particle(uint slot, bool in_range, out Footprint f, out ParticleTests t) {
+  vec4 sphere;
+  uint index = slot_particle(slot, in_range, sphere);
+  return test_sphere(index, sphere, in_range, f, t);
 }
 
 // Tests and counts the particle of `slot`; true, with its footprint, if it is left to draw.

@@ -26,6 +26,13 @@ uint hiz_word(uvec2 tile) {
   return (block.y * pc.params.hiz_blocks_x + block.x) * 4u + (tile.y & 1u) * 2u + (tile.x & 1u);
 }
 
+// The hiz tiles across and down the image: its blocks', two each way. The words past them hold
+// the dilated marks of hiz_dilate.comp, where the culling pass lists (dilated_hidden).
+uvec2 hiz_tiles() {
+  RasterParams p = pc.params;
+  return uvec2(p.hiz_blocks_x, (p.height + kHizBlockSide - 1u) / kHizBlockSide) * 2u;
+}
+
 // Lowers hiz tile `tile` to `mark`, unless it is as low already.
 void lower_tile(uvec2 tile, uint mark) {
   HizMarks hiz = HizMarks(pc.params.hiz);
@@ -101,6 +108,36 @@ bool occluded(vec3 c, float r, ivec4 box) {
       return false;
   return true;
 #endif
+}
+
+// The culling pass's first test (rasterize_occluded_list.comp), before the sphere's box: whether
+// the farthest mark over the 3 x 3 or 5 x 5 tiles around the tile of its centre's projection
+// (written by hiz_dilate.comp after the first marks) hides the sphere (centre c in camera space,
+// radius r). Every point of its silhouette lies within r |c| / (c.z (c.z - r)) of that projection
+// (tan units: the cross product of c with a unit vector is at most |c|, and each point of the
+// sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in the window
+// of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels. One
+// division, and one load instead of the box's tangents and up to nine. It decides only spheres
+// whose counts it cannot change: in front of the eye and held by the hiz, no splat, not large,
+// and sure to cover a pixel centre (a disk of radius 0.99 r / |c| about the projection lies in the
+// silhouette, as mark_occluder says); the others are left to the exact test (occluded).
+bool dilated_hidden(vec3 c, float r) {
+  RasterParams p = pc.params;
+  float squared = dot(c, c), inverse = inversesqrt(squared), len = squared * inverse;
+  if (!hiz_holds(len, r) || !(c.z > r) || splat_rule(c, r)) return false;
+  float q = p.pixels_per_tan / (c.z * (c.z - r));
+  vec2 size = vec2(p.width, p.height);
+  vec2 centre = 0.5 * size + vec2(c.x, -c.y) * ((c.z - r) * q);  // image coordinates
+  // A margin for rounding, far wider than the few ulps of the box's and this reach's.
+  float reach = r * len * q * 1.001 + 0.05;
+  bool decided = 0.99 * r * inverse * p.pixels_per_tan >= 0.75 && reach < 4.5 &&
+                 (2.0 * reach + 1.0) * (2.0 * reach + 1.0) <= float(p.large_threshold) &&
+                 all(greaterThanEqual(centre, vec2(0.0))) && all(lessThan(centre, size));
+  if (!decided) return false;
+  uvec2 tiles = hiz_tiles();
+  uint map = reach < 2.5 ? 1u : 2u, tile = hiz_word(uvec2(centre) / kHizTileSide);
+  uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
+  return HizMarks(p.hiz).v[map * tiles.x * tiles.y + tile] < nearest;
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a
