@@ -25,13 +25,14 @@ layout(constant_id = 6) const uint kCullStreams = 1u;
 // The particles each thread tests (RasterOptions::cull_batches; id 7).
 layout(constant_id = 7) const uint kCullBatches = 1u;
 
-// Each subgroup's kept spheres until it marks and lists them after its last batch (up to
-// gl_SubgroupSize a batch): the marks and the list's slots then run outside the batches' loop,
-// whose registers they would raise. Their indices, the top bit set where large (handed to pass 2
-// already, so only marked): a chunk holds at most 2^31 particles (kMostChunkParticles). The pass
-// assumes full subgroups, which devices give a workgroup whose size (128) is a multiple of the
-// subgroup size, though Vulkan promises it only for SPIR-V 1.6 or with
-// VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT.
+// Each subgroup's spheres that the dilated word leaves until its last batch (up to
+// gl_SubgroupSize a batch), then those the exact test keeps until they are marked and listed: the
+// exact test, the marks and the list's slots run outside the batches' loop, with every lane busy
+// and without raising the loop's registers. Their indices; a kept one's top bit set where large
+// (handed to pass 2 already, so only marked): a chunk holds at most 2^31 particles
+// (kMostChunkParticles). The pass assumes full subgroups, which devices give a workgroup whose
+// size (128) is a multiple of the subgroup size, though Vulkan promises it only for SPIR-V 1.6 or
+// with VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT.
 shared uint queued_index[128u * kCullBatches];
 const uint kQueuedLarge = 0x80000000u;
 // The workgroup's counts: skipped and culled, large and splats (16 bits each), occluded.

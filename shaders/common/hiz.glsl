@@ -116,21 +116,23 @@ bool occluded(vec3 c, float r, ivec4 box) {
 // radius r). Every point of its silhouette lies within r |c| / (c.z (c.z - r)) of that projection
 // (tan units: the cross product of c with a unit vector is at most |c|, and each point of the
 // sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in the window
-// of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels. One
-// division, and one load instead of the box's tangents and up to nine. It decides only spheres
-// whose counts it cannot change: in front of the eye and held by the hiz, no splat, not large,
-// and sure to cover a pixel centre (a disk of radius 0.99 r / |c| about the projection lies in the
-// silhouette, as mark_occluder says); the others are left to the exact test (occluded).
+// of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels: one
+// division and one load, where the box takes its tangents and up to nine. It hides only what
+// occluded() would hide against the chunk's later marks (which only decrease), so no count
+// changes: the same nearest depth, a box of at most 9 pixels each way (3 blocks, as occluded()
+// takes), and only spheres in front of the eye, held by the hiz, no splat, not large, and sure to
+// cover a pixel centre (a disk of radius 0.99 r / |c| about the projection lies in the
+// silhouette, as mark_occluder says, so the box is not empty). The rest go to occluded().
 bool dilated_hidden(vec3 c, float r) {
   RasterParams p = pc.params;
-  float squared = dot(c, c), inverse = inversesqrt(squared), len = squared * inverse;
+  float len = length(c);  // as occluded() has it, so that the nearest depths are the same
   if (!hiz_holds(len, r) || !(c.z > r) || splat_rule(c, r)) return false;
   float q = p.pixels_per_tan / (c.z * (c.z - r));
   vec2 size = vec2(p.width, p.height);
   vec2 centre = 0.5 * size + vec2(c.x, -c.y) * ((c.z - r) * q);  // image coordinates
   // A margin for rounding, far wider than the few ulps of the box's and this reach's.
   float reach = r * len * q * 1.001 + 0.05;
-  bool decided = 0.99 * r * inverse * p.pixels_per_tan >= 0.75 && reach < 4.5 &&
+  bool decided = 0.99 * r * p.pixels_per_tan >= 0.75 * len && reach < 4.5 &&
                  (2.0 * reach + 1.0) * (2.0 * reach + 1.0) <= float(p.large_threshold) &&
                  all(greaterThanEqual(centre, vec2(0.0))) && all(lessThan(centre, size));
   if (!decided) return false;

@@ -70,11 +70,12 @@ const uint kRasterParamsBytes = 264u;
 // beside drawing ones. On a CPU device occluders.comp first marks every particle, and
 // rasterize_occluded.comp gathers each workgroup's survivors in shared memory for its first
 // threads to draw. On a GPU, whose idle subgroups would leave too few to hide the key reads'
-// latency, occluders.comp marks a sample, rasterize_occluded_list.comp marks each sphere it
-// keeps and lists it, and rasterize_survivors.comp tests the list again, now against every mark
-// of the chunk, and draws it with every subgroup full; where the key image exceeds the cache,
-// after the binning passes sorted the list into screen bins (common/screen_bins.glsl). Marking
-// as pass 1 goes reads the spheres once where marking every particle first read them twice.
+// latency, occluders.comp marks a sample, hiz_dilate.comp dilates those marks for the first test
+// of rasterize_occluded_list.comp, which marks each sphere it keeps and lists it, and
+// rasterize_survivors.comp tests the list again, now against every mark of the chunk, and draws it
+// with every subgroup full; where the key image exceeds the cache, after the binning passes sorted
+// the list into screen bins (common/screen_bins.glsl). Marking as pass 1 goes reads the spheres
+// once where marking every particle first read them twice.
 const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;
