@@ -126,13 +126,14 @@ bool occluded(vec3 c, float r, ivec4 box) {
 bool dilated_hidden(vec3 c, float r) {
   RasterParams p = pc.params;
   float len = length(c);  // as occluded() has it, so that the nearest depths are the same
-  if (!hiz_holds(len, r) || !(c.z > r) || splat_rule(c, r)) return false;
-  float q = p.pixels_per_tan / (c.z * (c.z - r));
+  if (p.occlusion_pass != kOcclusionCulled || !hiz_holds(len, r) || !(c.z > r) || splat_rule(c, r))
+    return false;
+  float q = p.pixels_per_tan / (c.z * (c.z - r));  // 0 where c.z (c.z - r) overflows
   vec2 size = vec2(p.width, p.height);
   vec2 centre = 0.5 * size + vec2(c.x, -c.y) * ((c.z - r) * q);  // image coordinates
   // A margin for rounding, far wider than the few ulps of the box's and this reach's.
   float reach = r * len * q * 1.001 + 0.05;
-  bool decided = 0.99 * r * p.pixels_per_tan >= 0.75 * len && reach < 4.5 &&
+  bool decided = q > 0.0 && finite(q) && 0.99 * r * p.pixels_per_tan >= 0.75 * len && reach < 4.5 &&
                  (2.0 * reach + 1.0) * (2.0 * reach + 1.0) <= float(p.large_threshold) &&
                  all(greaterThanEqual(centre, vec2(0.0))) && all(lessThan(centre, size));
   if (!decided) return false;

@@ -145,48 +145,62 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingOnTinyAndOddImagesIsTheSame) {
   }
 }
 
-// The culling pass's one-load test (dilated_hidden in common/hiz.glsl) at an image edge of half
-// hiz tiles: a wall of front spheres marks every whole tile, and covers every pixel but the last
-// column of a 33-pixel-wide image; spheres behind it show only in that column, whose tiles of one
-// pixel are never marked. The dilated marks must keep those tiles' marks, though they take tiles
-// of no pixel as hiding everything; spheres behind the wall elsewhere are culled.
+// The culling pass's one-load test (dilated_hidden in common/hiz.glsl) at image edges of half
+// hiz tiles: a wall of front spheres marks every whole tile and covers every pixel but the last
+// column of a 33-pixel-wide image (or the last row of a 33-pixel-high one); spheres behind it,
+// in the 3 x 3 window (1.5 pixels of radius) and in the 5 x 5 one (3 pixels), show only there,
+// where the tiles of one pixel are never marked. The dilated marks must keep those tiles' marks,
+// though they take tiles of no pixel as hiding everything; spheres behind the wall elsewhere are
+// culled.
 TEST_F(ComputeRasterizerTest, DilatedMarksKeepTheImageEdge) {
-  FrameRequest r;
-  r.width = 33;
-  r.height = 32;
-  r.camera = {{0, 0, 30}, {0, 0, 0}, {0, 1, 0}, 40};
-  r.want_ids = r.want_depth = true;
-  const double pixels_per_tan = r.height / (2.0 * std::tan(20.0 * M_PI / 180.0));
-  // A sphere `depth` from the eye whose centre and radius project to (x, y) and `radius` pixels.
-  auto at_pixel = [&](double x, double y, double depth, double radius) {
-    const double scale = depth / pixels_per_tan;
-    return Sphere{(x - r.width / 2.0) * scale, (r.height / 2.0 - y) * scale, 30.0 - depth,
-                  radius * scale};
-  };
-  Particles p;
-  // Each wall sphere covers its tile's four pixel centres (0.71 pixels away), not the next
-  // column's (1.5 away).
-  for (int ty = 0; ty < 16; ++ty)
-    for (int tx = 0; tx < 16; ++tx) p.spheres.push_back(at_pixel(2 * tx + 1, 2 * ty + 1, 30, 1.2));
-  const size_t wall = p.spheres.size();
-  for (int k = 0; k < 7; ++k) p.spheres.push_back(at_pixel(31.6, 4 * k + 3.5, 36, 1.5));  // seen
-  for (int k = 0; k < 7; ++k) p.spheres.push_back(at_pixel(4 * k + 5, 16, 36, 1.5));      // hidden
-  RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
-                      .occlusion_survivors = OcclusionSurvivors::List,
-                      .marked_runs_every = 1};
-  RasterOptions off = on;
-  off.occlusion_culling = OcclusionCulling::Off;
-  const Frame culled = ComputeRasterizer(context(), on).render(p, r);
-  const Frame all = ComputeRasterizer(context(), off).render(p, r);
-  expect_same_frame(culled, all);
-  int seen = 0;  // rows of the last column showing a sphere behind the wall
-  for (uint32_t y = 0; y < r.height; ++y) {
-    const int64_t id = all.ids[y * r.width + r.width - 1];
-    seen += id >= int64_t(wall) && id < int64_t(wall) + 7;
-    EXPECT_NE(all.ids[y * r.width + r.width - 2], -1) << "the wall covers column 31, row " << y;
+  for (bool rows : {false, true}) {
+    SCOPED_TRACE(rows ? "the last row" : "the last column");
+    FrameRequest r;
+    r.width = rows ? 32 : 33;
+    r.height = rows ? 33 : 32;
+    r.camera = {{0, 0, 30}, {0, 0, 0}, {0, 1, 0}, 40};
+    r.want_ids = r.want_depth = true;
+    const double pixels_per_tan = r.height / (2.0 * std::tan(20.0 * M_PI / 180.0));
+    // A sphere `depth` from the eye of `radius` pixels, whose centre projects to pixel coordinate
+    // `across` (x for the column, y for the row) and `along` (the other).
+    auto sphere = [&](double across, double along, double depth, double radius) {
+      const double x = rows ? along : across, y = rows ? across : along;
+      const double scale = depth / pixels_per_tan;
+      return Sphere{(x - r.width / 2.0) * scale, (r.height / 2.0 - y) * scale, 30.0 - depth,
+                    radius * scale};
+    };
+    Particles p;
+    // Each wall sphere covers its tile's four pixel centres (0.71 pixels away), not those of the
+    // next column or row (1.5 away).
+    for (int a = 0; a < 16; ++a)
+      for (int b = 0; b < 16; ++b) p.spheres.push_back(sphere(2 * a + 1, 2 * b + 1, 30, 1.2));
+    const size_t wall = p.spheres.size();
+    for (int k = 0; k < 4; ++k) {
+      p.spheres.push_back(sphere(31.6, 8 * k + 2.5, 36, 1.5));
+      p.spheres.push_back(sphere(31.6, 8 * k + 6.5, 36, 3.0));
+    }
+    for (int k = 0; k < 7; ++k) p.spheres.push_back(sphere(4 * k + 5, 16, 36, 1.5));  // hidden
+    RasterOptions on = {.occlusion_culling = OcclusionCulling::On,
+                        .occlusion_survivors = OcclusionSurvivors::List,
+                        .marked_runs_every = 1};
+    RasterOptions off = on;
+    off.occlusion_culling = OcclusionCulling::Off;
+    const Frame culled = ComputeRasterizer(context(), on).render(p, r);
+    const Frame all = ComputeRasterizer(context(), off).render(p, r);
+    expect_same_frame(culled, all);
+    std::vector<int> seen(8, 0);  // pixels of the edge showing each sphere behind the wall
+    for (uint32_t k = 0; k < 32; ++k) {
+      auto id = [&](uint32_t inward) {
+        const uint32_t x = rows ? k : r.width - 1 - inward, y = rows ? r.height - 1 - inward : k;
+        return all.ids[y * r.width + x];
+      };
+      const int64_t behind = id(0) - int64_t(wall);
+      if (behind >= 0 && behind < 8) ++seen[behind];
+      EXPECT_NE(id(1), -1) << "the wall covers the pixel before the edge, at " << k;
+    }
+    for (int k = 0; k < 8; ++k) EXPECT_GE(seen[k], 1) << "sphere " << k << " behind the wall";
+    EXPECT_GE(culled.counts.occluded, 7u);
   }
-  EXPECT_GE(seen, 14);
-  EXPECT_GE(culled.counts.occluded, 7u);
 }
 
 // Occlusion culling drops only spheres that could not lower a key, so the frame is the same bit
