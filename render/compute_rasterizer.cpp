@@ -32,16 +32,17 @@ constexpr uint64_t kSurvivorGroups = 4096;
 uint32_t hiz_blocks_x(const FrameRequest& request) {
   return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
 }
+uint64_t hiz_blocks_down(const FrameRequest& request) {
+  return (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
+}
 uint64_t hiz_bytes(const FrameRequest& request) {
-  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
-  return uint64_t{hiz_blocks_x(request)} * down * 4 * sizeof(uint32_t);
+  return uint64_t{hiz_blocks_x(request)} * hiz_blocks_down(request) * 4 * sizeof(uint32_t);
 }
 // With the survivor list, the marks and their two dilations (shaders/hiz_dilate.comp).
 constexpr uint64_t kDilatedHizCopies = 3;
 // hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
 uint64_t dilate_groups(const FrameRequest& request) {
-  const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2;
-  const uint64_t down = (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide * 2;
+  const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2, down = hiz_blocks_down(request) * 2;
   return (across + 15) / 16 * ((down + 7) / 8);
 }
 
@@ -227,7 +228,11 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
   if (!occluded_pass_) return 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
-  return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1) + list + order;
+  return hiz_buffer_bytes(request) + list + order;
+}
+
+uint64_t ComputeRasterizer::hiz_buffer_bytes(const FrameRequest& request) const {
+  return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1);
 }
 
 // Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
@@ -416,8 +421,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   }
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
-    vk::reserve(context_, hiz_, hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1),
-                vk::MemoryIntent::DeviceLocal);
+    vk::reserve(context_, hiz_, hiz_buffer_bytes(request), vk::MemoryIntent::DeviceLocal);
     dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
     if (survivors_pass_) {

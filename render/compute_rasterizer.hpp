@@ -100,6 +100,8 @@ class ComputeRasterizer {
                           const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;
+  // The hiz marks, and their dilations where the survivors are listed (common/hiz.glsl).
+  uint64_t hiz_buffer_bytes(const FrameRequest& request) const;
   // Pass 1's specialization constants: kPass1Shades, kEarlyDepthTest (shaders/common/raster.glsl),
   // kPixelBatch (common/draw_particle.glsl; id 2 is the binning passes' own; 1 here, pass1()
   // makes the batching twin), kMarksBySwap (common/hiz.glsl).

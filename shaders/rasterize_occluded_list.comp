@@ -80,11 +80,12 @@ void main() {
   uint batches = along < stream_groups ? kCullBatches : 0u;
   [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
     uint slot = first + batch * 128u;
+    bool in_range = slot < p.count;
     vec4 sphere;
-    uint index = slot_particle(slot, slot < p.count, sphere);
-    bool valid = slot < p.count && sphere_valid(sphere);
+    uint index = slot_particle(slot, in_range, sphere);
+    bool valid = in_range && sphere_valid(sphere);
     bool hidden = valid && dilated_hidden(camera_center(sphere), sphere.w);
-    rare += subgroupBallotBitCount(subgroupBallot(slot < p.count && !valid));
+    rare += subgroupBallotBitCount(subgroupBallot(in_range && !valid));
     hiddens += subgroupBallotBitCount(subgroupBallot(hidden));
     bool left = valid && !hidden;
     uvec4 ballot = subgroupBallot(left);

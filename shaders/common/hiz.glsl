@@ -56,6 +56,11 @@ bool hiz_holds(float len, float r) {
   return gap >= 0.01 * len && finite(gap);
 }
 
+// The mark a sphere's nearest point (|c| - r away, |c| = len) must lie beyond to be hidden: less a
+// 1e-4 relative margin, far wider than the few ulps of rounding in the entry distances. One
+// function for every test, so that each finds the same depth.
+uint hiz_nearest(float len, float r) { return floatBitsToUint((len - r) * (1.0 - 1.0e-4)); }
+
 // The farthest mark of block `block` among its tiles in [first, last], the tiles of a box the
 // block overlaps (so its tile column 0 is never past `last`, nor column 1 before `first`).
 uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
@@ -71,13 +76,13 @@ uint farthest_mark(uvec2 block, uvec2 first, uvec2 last) {
 // Occlusion culling (kOcclusionCulled): whether the sphere (centre c in camera space, radius r,
 // pixel box `box`) lies entirely beyond the mark of every hiz tile its box touches, so that it
 // cannot win any pixel. Its nearest point is |c| - r away; every entry distance ray_sphere_entry
-// computes is at least that, less rounding of a few ulps, and the margin below is far wider.
+// computes is at least that, less rounding of a few ulps, and hiz_nearest's margin is far wider.
 // Spheres the hiz does not hold (hiz_holds) and boxes over more than 3 x 3 blocks are drawn as
 // they are.
 bool occluded(vec3 c, float r, ivec4 box) {
   float len = length(c);
   if (!hiz_holds(len, r)) return false;
-  uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
+  uint nearest = hiz_nearest(len, r);
   uvec2 first = uvec2(box.xy) / kHizTileSide, last = uvec2(box.zw) / kHizTileSide;
   uvec2 top_left = first >> 1u, bottom_right = last >> 1u, span = bottom_right - top_left;
   if (any(greaterThan(span, uvec2(2u)))) return false;
@@ -139,7 +144,7 @@ bool dilated_hidden(vec3 c, float r) {
   if (!decided) return false;
   uvec2 tiles = hiz_tiles();
   uint map = reach < 2.5 ? 1u : 2u, tile = hiz_word(uvec2(centre) / kHizTileSide);
-  uint nearest = floatBitsToUint((len - r) * (1.0 - 1.0e-4));
+  uint nearest = hiz_nearest(len, r);
   return HizMarks(p.hiz).v[map * tiles.x * tiles.y + tile] < nearest;
 }
 
