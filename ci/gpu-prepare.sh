@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Prepares, on the Debian 12 build machine, what a device call carries (carry ["$BUILD", ".gl"]):
 #   bash ci/gpu-prepare.sh build    # deps, the .gl loader debs, a Release CUDA build in $BUILD
-#   bash ci/gpu-prepare.sh pack     # moves what only rebuilding needs aside, checks the size
+#   bash ci/gpu-prepare.sh pack     # moves what only rebuilding needs aside, strips, checks the size
 #   bash ci/gpu-prepare.sh unpack   # moves it back, before the next `build`
 # BUILD (default build-gpu) is the build folder. A call carries at most 64 MiB with the tree:
 # the objects, static libraries and shader sources of a build are ~30 MB the GPU machine never
@@ -53,6 +53,10 @@ pack)
     mkdir -p "$stash/$(dirname "$relative")" && mv "$f" "$stash/$relative"
   done
   rm -rf "$build/tests/insitu/out_of_tree"
+  # Symbol tables are a fifth of the binaries (65 MiB carried with them at b147d89, 54 without);
+  # stripped binaries are newer than their objects, so ninja relinks them only when those change.
+  find "$build" -type f \( -perm -u+x -o -name '*.so*' \) -exec sh -c \
+    'for f; do file "$f" | grep -q "ELF.*not stripped" && strip "$f"; done; true' _ {} +
   tree_bytes=$(git ls-files -z --cached --others --exclude-standard | du -cb --files0-from=- |
     tail -1 | cut -f1)
   carried=$(du -sb "$build" .gl | awk '{s += $1} END {print s}')
