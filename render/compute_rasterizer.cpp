@@ -19,6 +19,13 @@ struct DecodePush {
   uint32_t pixels, background_rgba;
 };
 
+// rasterize_occluded_list.comp's push constants: the frame parameters and the part of its grid
+// (raster.glsl's VKI_PUSH_GROUP_BASE).
+struct CullPush {
+  uint64_t params;
+  uint32_t group_base, group_count;
+};
+
 static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
               "counter_slot() in raster.glsl strides kRasterCountersBytes");
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
@@ -123,6 +130,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
               "cull streams " << options.cull_streams << ": at most " << kMostCullStreams);
   VKI_REQUIRE(options.cull_batches <= kMostCullBatches, UsageError,
               "cull batches " << options.cull_batches << ": at most " << kMostCullBatches);
+  VKI_REQUIRE(options.cull_parts <= kMostCullParts, UsageError,
+              "cull parts " << options.cull_parts << ": at most " << kMostCullParts);
   if (options.renderer == Renderer::Graphics)
     graphics_pass_ = std::make_unique<GraphicsSpherePass>(context);
   const vk::DeviceInfo& info = context.info();
@@ -139,14 +148,16 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
       cull_batches_ = options.cull_batches ? options.cull_batches : kCullBatches;
+      cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
     }
     std::vector<uint32_t> occlusion = pass1_constants();
     occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
     occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
     occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
+    occlusion.push_back(options.cull_ahead);  // kCullAhead, id 8 (rasterize_occluded_list.comp)
     occluded_pass_ =
-        &context.pipeline(list ? shaders::rasterize_occluded_list() : shaders::rasterize_occluded(),
-                          sizeof(uint64_t), occlusion);
+        list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion)
+             : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
     if (list) {
       survivors_pass_ =
@@ -219,7 +230,7 @@ const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& p
   // kPixelBatch (id 3) batching.
   std::vector<uint32_t> batched = pass.specialization();
   batched.at(3) = kBatchedPixels;
-  return context_.pipeline(pass.spirv(), sizeof(uint64_t), std::move(batched));
+  return context_.pipeline(pass.spirv(), pass.push_constant_bytes(), std::move(batched));
 }
 
 // Occlusion culling's own buffers where it may run (hiz tiles, the survivor list), for the
@@ -334,18 +345,30 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
-    if (dilate_pass_) {
+    const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
       const vk::Grid dilated = vk::grid_for(dilate_groups_, max_groups);
       dilate_pass_->dispatch(cb, &params, dilated.x, dilated.y);
       vk::compute_to_compute_barrier(cb);
-    }
+    };
+    if (dilate_pass_) dilate();
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
     // As many workgroups as the list pass's streams hold, of cull_batches_ particles a thread
-    // (rasterize_occluded_list.comp; one stream and one batch where it has none).
+    // (rasterize_occluded_list.comp; one stream and one batch where it has none), in
+    // cull_parts_ parts of consecutive workgroups: each part the next stretch of every stream.
     const uint64_t runs = (groups + cull_batches_ - 1) / cull_batches_;
-    const vk::Grid streamed =
-        vk::grid_for((runs + cull_streams_ - 1) / cull_streams_ * cull_streams_, max_groups);
-    pass1(*occluded_pass_, passes).dispatch(cb, &params, streamed.x, streamed.y);
+    const uint64_t streamed = (runs + cull_streams_ - 1) / cull_streams_ * cull_streams_;
+    const vk::ComputePipeline& cull = pass1(*occluded_pass_, passes);
+    for (uint64_t part = 0, done = 0; part < cull_parts_; ++part) {
+      const uint64_t end = streamed * (part + 1) / cull_parts_;
+      if (part > 0) {
+        vk::compute_to_compute_barrier(cb);
+        if (dilate_pass_) dilate();
+      }
+      const CullPush push{params, static_cast<uint32_t>(done), static_cast<uint32_t>(end - done)};
+      const vk::Grid grid = vk::grid_for(end - done, max_groups);
+      cull.dispatch(cb, &push, grid.x, grid.y);
+      done = end;
+    }
     timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
   } else {
     const vk::Grid grid = vk::grid_for(groups, max_groups);

@@ -121,6 +121,7 @@ class ComputeRasterizer {
   uint32_t marked_runs_every_ = 1;  // occluders_pass_'s sample (shaders/occluders.comp)
   uint32_t cull_streams_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
   uint32_t cull_batches_ = 1;       // occluded_pass_'s (rasterize_occluded_list.comp)
+  uint32_t cull_parts_ = 1;         // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   const vk::ComputePipeline* dilate_pass_ = nullptr;     // and dilates the first marks for it
   uint64_t dilate_groups_ = 0;                           // dilate_pass_'s, for this frame's size

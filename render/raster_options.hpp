@@ -92,9 +92,15 @@ struct RasterOptions {
   uint32_t marked_runs_every = 0;
   uint32_t cull_streams = 0;
   uint32_t cull_batches = 0;
+  // The culling pass dispatched in cull_parts parts, the dilated marks rebuilt before each part
+  // after the first, so that its one-word test sees the marks of the parts before; 0: kCullParts.
+  uint32_t cull_parts = 0;
+  // Each thread of the culling pass loads its next sphere before it tests the one it holds.
+  bool cull_ahead = false;
 };
-constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8;
+constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
+constexpr uint32_t kMostCullParts = 64;
 // The culling pass keeps room to queue the index of every particle a thread tests (4 bytes
 // each, 8 KiB a workgroup at most), and sums its counts of each kind in 16 bits.
 constexpr uint32_t kMostCullBatches = 16;

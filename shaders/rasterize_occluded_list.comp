@@ -17,6 +17,7 @@
 layout(local_size_x = 128) in;
 
 #define VKI_HIZ_TEST_UNROLLED
+#define VKI_PUSH_GROUP_BASE
 #include "common/draw_particle.glsl"
 
 // The places of the input pass 1 reads from at once (RasterOptions::cull_streams): a constant, so
@@ -24,6 +25,9 @@ layout(local_size_x = 128) in;
 layout(constant_id = 6) const uint kCullStreams = 1u;
 // The particles each thread tests (RasterOptions::cull_batches; id 7).
 layout(constant_id = 7) const uint kCullBatches = 1u;
+// Whether each thread loads its next batch's sphere before it tests the one it holds
+// (RasterOptions::cull_ahead; id 8).
+layout(constant_id = 8) const bool kCullAhead = false;
 
 // Each subgroup's spheres that the dilated word leaves until its last batch (up to
 // gl_SubgroupSize a batch), then those the exact test keeps until they are marked and listed: the
@@ -64,7 +68,8 @@ void main() {
   // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
   // those past them have no particles.
   const uint run = 128u * kCullBatches;
-  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint in_part = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint group = pc.group_base + in_part;
   uint stream_groups = ((p.count + run - 1u) / run + kCullStreams - 1u) / kCullStreams;
   uint along = group / kCullStreams;
   uint first = ((group % kCullStreams) * stream_groups + along) * run + gl_LocalInvocationID.x;
@@ -77,12 +82,23 @@ void main() {
   // spheres, and what it leaves waits in the queue for the exact test with every lane busy.
   // The batches' count known only at run time, and the loop not unrolled: so built, the pass took
   // 2.33 ms at 100M on an H200, where with the constant count it took 2.51 (docs/performance.md).
-  uint batches = along < stream_groups ? kCullBatches : 0u;
+  uint batches = along < stream_groups && in_part < pc.group_count ? kCullBatches : 0u;
+  vec4 next_sphere;
+  uint next_index =
+      kCullAhead ? slot_particle(first, batches > 0u && first < p.count, next_sphere) : 0u;
   [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
     uint slot = first + batch * 128u;
     bool in_range = slot < p.count;
     vec4 sphere;
-    uint index = slot_particle(slot, in_range, sphere);
+    uint index;
+    if (kCullAhead) {
+      sphere = next_sphere;
+      index = next_index;
+      uint ahead = slot + 128u;
+      next_index = slot_particle(ahead, batch + 1u < batches && ahead < p.count, next_sphere);
+    } else {
+      index = slot_particle(slot, in_range, sphere);
+    }
     bool valid = in_range && sphere_valid(sphere);
     bool hidden = valid && dilated_hidden(camera_center(sphere), sphere.w);
     rare += subgroupBallotBitCount(subgroupBallot(in_range && !valid));

@@ -33,6 +33,7 @@ class ComputePipeline {
   // Binds the pipeline, pushes `constants` and dispatches `groups` workgroups.
   void dispatch(VkCommandBuffer cb, const void* constants, uint32_t groups_x, uint32_t groups_y = 1,
                 uint32_t groups_z = 1) const;
+  uint32_t push_constant_bytes() const { return push_constant_bytes_; }
   // The embedded SPIR-V it was built from (for Context::pipeline's other specializations).
   std::span<const uint32_t> spirv() const { return spirv_; }
   // The specialization constants it was built with, for variants of them.

@@ -48,7 +48,13 @@ uvec2 footprint_tiles(ivec4 box) {
                (uint(box.w - box.y) + kTileSide) / kTileSide);
 }
 
-layout(push_constant, scalar) uniform Push { RasterParams params; }
+layout(push_constant, scalar) uniform Push {
+  RasterParams params;
+#ifdef VKI_PUSH_GROUP_BASE
+  uint group_base;   // a pass dispatched in parts: the part's first workgroup
+  uint group_count;  // and its workgroups (a grid may hold more)
+#endif
+}
 pc;
 
 // Row j of the key image, addressed on its own so that images of more than 2^32 pixels index

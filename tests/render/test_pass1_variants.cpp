@@ -236,6 +236,17 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
        .occlusion_survivors = OcclusionSurvivors::List,
        .cull_streams = 3,
        .cull_batches = 5},
+      // Pass 1 in parts, the dilated marks rebuilt between them: parts that do not divide its
+      // workgroups, and more parts than workgroups; each thread loading its next sphere ahead.
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .cull_streams = 7,
+       .cull_parts = 3},
+      {.screen_bins = ScreenBins::On,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .cull_batches = 5,
+       .cull_parts = kMostCullParts,
+       .cull_ahead = true},
       // The list sorted into screen bins: alone, and beside the particles' own binned order in
       // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
@@ -295,6 +306,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
                UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_streams = kMostCullStreams + 1}), UsageError);
   EXPECT_THROW(ComputeRasterizer(context(), {.cull_batches = kMostCullBatches + 1}), UsageError);
+  EXPECT_THROW(ComputeRasterizer(context(), {.cull_parts = kMostCullParts + 1}), UsageError);
   const Frame tiles = ComputeRasterizer(context(), {.screen_bins = ScreenBins::On,
                                                     .shared_tiles = SharedTiles::On,
                                                     .occlusion_culling = OcclusionCulling::On})
