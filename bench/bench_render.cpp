@@ -52,7 +52,6 @@ int main(int argc, char** argv) {
   uint32_t large_threshold = vki::RasterOptions{}.large_threshold;
   uint32_t bins_x = vki::RasterOptions{}.screen_bins_x;
   uint32_t marked_runs_every = 0, cull_streams = 0, cull_batches = 0, cull_parts = 0;
-  bool cull_ahead = false;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
@@ -118,9 +117,6 @@ int main(int argc, char** argv) {
                  "Occlusion culling with a survivor list: pass 1 in N parts, the dilated marks "
                  "rebuilt between them (0: the default)")
       ->capture_default_str();
-  app.add_flag("--cull-ahead", cull_ahead,
-               "Occlusion culling with a survivor list: each thread of pass 1 loads its next "
-               "sphere before it tests the one it holds");
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -158,7 +154,6 @@ int main(int argc, char** argv) {
     options.cull_streams = cull_streams;
     options.cull_batches = cull_batches;
     options.cull_parts = cull_parts;
-    options.cull_ahead = cull_ahead;
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
@@ -212,7 +207,6 @@ int main(int argc, char** argv) {
         {"cull_streams", cull_streams},
         {"cull_batches", cull_batches},
         {"cull_parts", cull_parts},
-        {"cull_ahead", cull_ahead},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},

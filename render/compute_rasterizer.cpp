@@ -45,8 +45,9 @@ uint64_t hiz_blocks_down(const FrameRequest& request) {
 uint64_t hiz_bytes(const FrameRequest& request) {
   return uint64_t{hiz_blocks_x(request)} * hiz_blocks_down(request) * 4 * sizeof(uint32_t);
 }
-// With the survivor list, the marks and their two dilations (shaders/hiz_dilate.comp).
-constexpr uint64_t kDilatedHizCopies = 3;
+// With the survivor list, the marks and their two dilations, 16 bits each in one word a tile
+// (shaders/hiz_dilate.comp).
+constexpr uint64_t kDilatedHizCopies = 2;
 // hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
 uint64_t dilate_groups(const FrameRequest& request) {
   const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2, down = hiz_blocks_down(request) * 2;
@@ -154,7 +155,6 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
     occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
     occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
-    occlusion.push_back(options.cull_ahead);  // kCullAhead, id 8 (rasterize_occluded_list.comp)
     occluded_pass_ =
         list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion)
              : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);

@@ -95,8 +95,6 @@ struct RasterOptions {
   // The culling pass dispatched in cull_parts parts, the dilated marks rebuilt before each part
   // after the first, so that its one-word test sees the marks of the parts before; 0: kCullParts.
   uint32_t cull_parts = 0;
-  // Each thread of the culling pass loads its next sphere before it tests the one it holds.
-  bool cull_ahead = false;
 };
 constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;

@@ -1,6 +1,7 @@
 #version 460
 // Occlusion culling with the survivor list, between the first marks and the culling pass: the
-// farthest mark over the 3 x 3 and the 5 x 5 hiz tiles around each tile, written after the marks
+// farthest mark over the 3 x 3 and the 5 x 5 hiz tiles around each tile, in 16 bits each,
+// written after the marks
 // (common/hiz.glsl: dilated_hidden), so that the culling pass tests a sphere that fits one of
 // those windows around its centre's tile with one load. Tiles of no pixel (off the image) hide
 // everything, since nothing is drawn there; tiles of some pixels keep their marks. A workgroup
@@ -44,7 +45,9 @@ void main() {
       if (dx >= 1u && dx <= 3u && dy >= 1u && dy <= 3u) near = max(near, mark);
     }
   }
+  // Both in one word, their top 16 bits each (the float's sign, exponent and 7 bits of its
+  // mantissa; no mark stays 0xffff, beyond every depth): a test as safe, a relative step of
+  // 1/128, and a third of the bytes, which the culling pass reads at random where the input is.
   uint word = hiz_word(uvec2(tile)), words = tiles.x * tiles.y;
-  hiz.v[words + word] = near;
-  hiz.v[2u * words + word] = far;
+  hiz.v[words + word] = near >> 16u | far & 0xffff0000u;
 }

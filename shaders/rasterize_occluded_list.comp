@@ -25,9 +25,6 @@ layout(local_size_x = 128) in;
 layout(constant_id = 6) const uint kCullStreams = 1u;
 // The particles each thread tests (RasterOptions::cull_batches; id 7).
 layout(constant_id = 7) const uint kCullBatches = 1u;
-// Whether each thread loads its next batch's sphere before it tests the one it holds
-// (RasterOptions::cull_ahead; id 8).
-layout(constant_id = 8) const bool kCullAhead = false;
 
 // Each subgroup's spheres that the dilated word leaves until its last batch (up to
 // gl_SubgroupSize a batch), then those the exact test keeps until they are marked and listed: the
@@ -65,8 +62,9 @@ void main() {
   // kCullStreams places spread over the input, each walked in order, so that in input sorted in
   // space (cell order) the spheres drawn at one time are spread over the scene too, and
   // each finds the marks of those before it in front (raster_params.glsl).
-  // A grid split over two dimensions (vk::grid_for) may hold more workgroups than the streams:
-  // those past them have no particles.
+  // The pass may come in parts (RasterOptions::cull_parts), each a stretch of consecutive
+  // workgroups from pc.group_base. A grid split over two dimensions (vk::grid_for) may hold more
+  // workgroups than its part, or the streams: those past them have no particles.
   const uint run = 128u * kCullBatches;
   uint in_part = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   uint group = pc.group_base + in_part;
@@ -83,22 +81,16 @@ void main() {
   // The batches' count known only at run time, and the loop not unrolled: so built, the pass took
   // 2.33 ms at 100M on an H200, where with the constant count it took 2.51 (docs/performance.md).
   uint batches = along < stream_groups && in_part < pc.group_count ? kCullBatches : 0u;
+  // Each sphere loaded a batch ahead of its test, so that its read waits behind the test
+  // before it rather than after: 1.6% faster in cell order (docs/performance.md).
   vec4 next_sphere;
-  uint next_index =
-      kCullAhead ? slot_particle(first, batches > 0u && first < p.count, next_sphere) : 0u;
+  uint next_index = slot_particle(first, batches > 0u && first < p.count, next_sphere);
   [[dont_unroll]] for (uint batch = 0u; batch < batches; ++batch) {
-    uint slot = first + batch * 128u;
+    uint slot = first + batch * 128u, ahead = slot + 128u;
     bool in_range = slot < p.count;
-    vec4 sphere;
-    uint index;
-    if (kCullAhead) {
-      sphere = next_sphere;
-      index = next_index;
-      uint ahead = slot + 128u;
-      next_index = slot_particle(ahead, batch + 1u < batches && ahead < p.count, next_sphere);
-    } else {
-      index = slot_particle(slot, in_range, sphere);
-    }
+    vec4 sphere = next_sphere;
+    uint index = next_index;
+    next_index = slot_particle(ahead, batch + 1u < batches && ahead < p.count, next_sphere);
     bool valid = in_range && sphere_valid(sphere);
     bool hidden = valid && dilated_hidden(camera_center(sphere), sphere.w);
     rare += subgroupBallotBitCount(subgroupBallot(in_range && !valid));

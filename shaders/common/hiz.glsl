@@ -117,12 +117,12 @@ bool occluded(vec3 c, float r, ivec4 box) {
 
 // The culling pass's first test (rasterize_occluded_list.comp), before the sphere's box: whether
 // the farthest mark over the 3 x 3 or 5 x 5 tiles around the tile of its centre's projection
-// (written by hiz_dilate.comp after the first marks) hides the sphere (centre c in camera space,
-// radius r). Every point of its silhouette lies within r |c| / (c.z (c.z - r)) of that projection
-// (tan units: the cross product of c with a unit vector is at most |c|, and each point of the
-// sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in the window
-// of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels: one
-// division and one load, where the box takes its tangents and up to nine. It hides only what
+// (written by hiz_dilate.comp after the first marks, in 16 bits) hides the sphere (centre c in
+// camera space, radius r). Every point of its silhouette lies within r |c| / (c.z (c.z - r)) of
+// that projection (tan units: the cross product of c with a unit vector is at most |c|, and each
+// point of the sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in
+// the window of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels:
+// one division and one load, where the box takes its tangents and up to nine. It hides only what
 // occluded() would hide against the chunk's later marks (which only decrease), so no count
 // changes: the same nearest depth, a box of at most 9 pixels each way (3 blocks, as occluded()
 // takes), and only spheres in front of the eye, held by the hiz, no splat, not large, and sure to
@@ -143,9 +143,11 @@ bool dilated_hidden(vec3 c, float r) {
                  all(greaterThanEqual(centre, vec2(0.0))) && all(lessThan(centre, size));
   if (!decided) return false;
   uvec2 tiles = hiz_tiles();
-  uint map = reach < 2.5 ? 1u : 2u, tile = hiz_word(uvec2(centre) / kHizTileSide);
-  uint nearest = hiz_nearest(len, r);
-  return HizMarks(p.hiz).v[map * tiles.x * tiles.y + tile] < nearest;
+  uint word = HizMarks(p.hiz).v[tiles.x * tiles.y + hiz_word(uvec2(centre) / kHizTileSide)];
+  // The marks' top 16 bits (hiz_dilate.comp): the nearest depth's top bits beyond them lie
+  // beyond the marks, as the bits of positive floats order as the floats do.
+  uint farthest = reach < 2.5 ? word & 0xffffu : word >> 16u;
+  return farthest < hiz_nearest(len, r) >> 16u;
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a

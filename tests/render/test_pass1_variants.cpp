@@ -237,7 +237,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
        .cull_streams = 3,
        .cull_batches = 5},
       // Pass 1 in parts, the dilated marks rebuilt between them: parts that do not divide its
-      // workgroups, and more parts than workgroups; each thread loading its next sphere ahead.
+      // workgroups, and more parts than workgroups.
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
        .cull_streams = 7,
@@ -245,8 +245,7 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::List,
        .cull_batches = 5,
-       .cull_parts = kMostCullParts,
-       .cull_ahead = true},
+       .cull_parts = kMostCullParts},
       // The list sorted into screen bins: alone, and beside the particles' own binned order in
       // chunks, in bins that do not divide the image.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::Binned},
