@@ -1,12 +1,12 @@
 #version 460
-// Occlusion culling with the survivor list, between the first marks and the culling pass: the
-// farthest mark over the 3 x 3 and the 5 x 5 hiz tiles around each tile, in 16 bits each,
-// written after the marks
-// (common/hiz.glsl: dilated_hidden), so that the culling pass tests a sphere that fits one of
-// those windows around its centre's tile with one load. Tiles of no pixel (off the image) hide
-// everything, since nothing is drawn there; tiles of some pixels keep their marks. A workgroup
-// dilates 16 x 8 tiles from the 20 x 12 around them, loaded once into shared memory: 25 loads a
-// tile of global memory took 0.09 ms at 4096^2 on an H200, shared memory 0.045.
+// Occlusion culling with the survivor list, between the first marks and the culling pass (and
+// between its parts): the farthest mark over the 3 x 3 and the 5 x 5 hiz tiles around each tile,
+// 16 bits of each in one word, written after the marks (common/hiz.glsl: dilated_hidden), so
+// that the culling pass tests a sphere that fits one of those windows around its centre's tile
+// with one load. Tiles of no pixel (off the image) hide everything, since nothing is drawn
+// there; tiles of some pixels keep their marks. A workgroup dilates 16 x 8 tiles from the
+// 20 x 12 around them, loaded once into shared memory: 25 loads a tile of global memory took
+// 0.09 ms at 4096^2 on an H200, shared memory 0.045.
 #extension GL_GOOGLE_include_directive : require
 
 layout(local_size_x = 128) in;
