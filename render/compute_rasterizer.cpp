@@ -346,11 +346,12 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
     const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
+      if (!dilate_pass_) return;
       const vk::Grid dilated = vk::grid_for(dilate_groups_, max_groups);
       dilate_pass_->dispatch(cb, &params, dilated.x, dilated.y);
       vk::compute_to_compute_barrier(cb);
     };
-    if (dilate_pass_) dilate();
+    dilate();
     timestamps.write(cb, chunk_stamp(chunk, kCullStart));
     // As many workgroups as the list pass's streams hold, of cull_batches_ particles a thread
     // (rasterize_occluded_list.comp; one stream and one batch where it has none), in
@@ -362,7 +363,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
       const uint64_t end = streamed * (part + 1) / cull_parts_;
       if (part > 0) {
         vk::compute_to_compute_barrier(cb);
-        if (dilate_pass_) dilate();
+        dilate();
       }
       const CullPush push{params, static_cast<uint32_t>(done), static_cast<uint32_t>(end - done)};
       const vk::Grid grid = vk::grid_for(end - done, max_groups);
