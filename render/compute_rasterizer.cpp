@@ -246,14 +246,17 @@ uint64_t ComputeRasterizer::hiz_buffer_bytes(const FrameRequest& request) const 
   return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1);
 }
 
-// Particles per workgroup of the binning passes: enough workgroups to fill a big GPU (2048),
-// each of 1024 to 16384 particles, so that the shared tallies save the most global atomics
-// where there are most particles (of 4096 bins, 4096 random particles touch ~2600 and 16384
-// touch ~4000: 2.6x fewer global atomics per particle).
-uint32_t bin_group_particles(uint64_t particles) {
-  constexpr uint64_t kGroups = 2048, kLeast = 1024, kMost = 16384;
-  const uint64_t wanted = (particles + kGroups - 1) / kGroups;
-  return static_cast<uint32_t>(std::clamp((wanted + 255) / 256 * 256, kLeast, kMost));
+uint64_t bin_groups(uint64_t items) {
+  const uint32_t per_group = glsl::bin_group_items(static_cast<uint32_t>(items));
+  return (items + per_group - 1) / per_group;
+}
+
+// Below kBinGroups x kMostBinGroupItems items the groups take enough each to stay at most
+// kBinGroups (and at most one per kLeastBinGroupItems); past it they take the most each.
+uint64_t most_bin_groups(uint64_t capacity) {
+  const uint64_t at_most = (capacity + glsl::kMostBinGroupItems - 1) / glsl::kMostBinGroupItems;
+  const uint64_t at_least = (capacity + glsl::kLeastBinGroupItems - 1) / glsl::kLeastBinGroupItems;
+  return std::max(at_most, std::min<uint64_t>(glsl::kBinGroups, at_least));
 }
 
 // By default, room for 16 screens' worth of tiles (at least 16384 items). Past that the
@@ -264,14 +267,12 @@ uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) con
   return static_cast<uint32_t>(std::max<uint64_t>(16384, pixels / 256));
 }
 
-// The counting sort of shaders/common/screen_bins.glsl (tally, scan, scatter) of up to `items`
-// particles or survivors, as many per workgroup as bin_group_particles(items) gave `params`.
-void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
+// The counting sort of shaders/common/screen_bins.glsl (tally, scan, scatter) in `groups`
+// workgroups: bin_groups of the particles, most_bin_groups of the survivor list's capacity.
+void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t groups,
                                            const vk::ComputePipeline& count,
                                            const vk::ComputePipeline& scatter) {
-  const uint64_t per_group = bin_group_particles(items);
-  const vk::Grid grid = vk::grid_for((items + per_group - 1) / per_group,
-                                     context_.info().max_compute_work_group_count[0]);
+  const vk::Grid grid = vk::grid_for(groups, context_.info().max_compute_work_group_count[0]);
   count.dispatch(cb, &params, grid.x, grid.y);
   vk::compute_to_compute_barrier(cb);
   bin_scan_pass_.dispatch(cb, &params, 1);
@@ -313,7 +314,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
     }
     if (binned) {
       timestamps.write(cb, chunk_stamp(c, kBinsStart));
-      record_screen_bins(cb, params, count, bin_count_pass_, bin_scatter_pass_);
+      record_screen_bins(cb, params, bin_groups(count), bin_count_pass_, bin_scatter_pass_);
       timestamps.write(cb, chunk_stamp(c, kBinsEnd));
     }
     if (tiles) {
@@ -380,7 +381,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
     const uint64_t survivor_params = params + chunks_.size() * sizeof(glsl::RasterParams);
     const uint64_t capacity = largest_chunk_;
     if (passes.survivors_binned) {
-      record_screen_bins(cb, survivor_params, capacity, *survivor_count_pass_,
+      record_screen_bins(cb, survivor_params, most_bin_groups(capacity), *survivor_count_pass_,
                          *survivor_scatter_pass_);
       timestamps.write(cb, chunk_stamp(chunk, kSurvivorBinsEnd));
     }
@@ -481,7 +482,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     p.scalars = request.style.color_by == ColorBy::Scalar ? chunk.scalars : 0;
     p.ids = chunk.ids;
     p.count = static_cast<uint32_t>(chunk.count);
-    p.bin_group_particles = bin_group_particles(chunk.count);
     p.first_index = static_cast<uint32_t>(chunk.first);
     std::byte* slots = static_cast<std::byte*>(params_.mapped());
     p.occlusion_pass = occlusion ? glsl::kOcclusionCulled : glsl::kOcclusionAll;
@@ -494,7 +494,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
       q.bins = survivors_binned ? survivor_bins_.address() : 0;
       q.bin_of = p.survivor_bin_of;
       q.segments = 0;
-      q.bin_group_particles = bin_group_particles(largest_chunk_);
       std::memcpy(slots + (chunks + c) * sizeof q, &q, sizeof q);
     }
   }

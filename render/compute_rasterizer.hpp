@@ -26,8 +26,11 @@ namespace vki {
 // When resolve() brings the decoded RGBA to the host: in the call, or later by read_rgba().
 enum class Readback { Now, Later };
 
-// Particles per workgroup of the screen-binning passes (a multiple of 256).
-uint32_t bin_group_particles(uint64_t particles);
+// Workgroups of the screen-binning passes for `items` items (bin_group_items of them each,
+// shaders/common/raster_params.glsl), and the most they need for any count up to `capacity`:
+// the grid for the survivor list, whose count only the GPU knows.
+uint64_t bin_groups(uint64_t items);
+uint64_t most_bin_groups(uint64_t capacity);
 
 // Whether a binned frame of this size can draw pass 1 in shared key tiles: its bins of
 // kBinTileSide x kBinTileSide pixels number at most kScreenBins (images up to 16.7 Mpixels).
@@ -96,7 +99,7 @@ class ComputeRasterizer {
                          const PassChoice& passes, vk::Timestamps& timestamps);
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
-  void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t items,
+  void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t groups,
                           const vk::ComputePipeline& count, const vk::ComputePipeline& scatter);
   uint32_t large_tile_capacity(const FrameRequest& request) const;
   uint64_t occlusion_bytes(const FrameRequest& request, uint64_t chunk) const;

@@ -6,7 +6,7 @@
 
 void main() {
   uint first, count;
-  tally_bins(false, first, count);
+  if (!tally_bins(false, first, count)) return;
   ScreenBins totals = ScreenBins(pc.params.bins);
   for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)
     if (local_count[b] != 0u) atomicAdd(totals.count[b], local_count[b]);

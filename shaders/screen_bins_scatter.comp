@@ -7,7 +7,7 @@
 
 void main() {
   uint first, count;
-  tally_bins(true, first, count);
+  if (!tally_bins(true, first, count)) return;
   // The tallies become this workgroup's next free slot in each bin.
   ScreenBins totals = ScreenBins(pc.params.bins);
   for (uint b = gl_LocalInvocationID.x; b < bin_count(); b += 256u)

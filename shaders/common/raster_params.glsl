@@ -48,16 +48,15 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
   uint64_t bin_of;           // uint screen bin per particle (binning passes), or 0
   uint64_t segments;         // BinSegments: pass 1 in shared key tiles (rasterize_tiles.comp), or 0
   uint bins_y;               // screen bins down the image; bins_x * bins_y <= kScreenBins
-  uint bin_group_particles;  // particles per workgroup of the binning passes, a multiple of 256
   uint chunks;               // RasterParams in this frame, one per chunk, kRasterParamsBytes apart
   uint occlusion_pass;       // kOcclusion*: whether pass 1 culls behind the hiz marks
+  uint hiz_blocks_x;         // hiz blocks across the image
   uint64_t hiz;              // uvec4 per hiz block (common/hiz.glsl): its tiles' least
                              // marks, or 0
-  uint hiz_blocks_x;         // hiz blocks across the image
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
 };
-const uint kRasterParamsBytes = 264u;
+const uint kRasterParamsBytes = 256u;
 
 // Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
 // (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile
@@ -106,9 +105,22 @@ const uint kTilesPerItem = 16u;
 const uint kCounterSlots = 64u;
 
 // Screen-binned order (screen_bins.glsl): up to kScreenBins bins over the image (at most
-// kMaxScreenBinsX x kMaxScreenBinsX when square), bin_group_particles per 256-thread workgroup.
+// kMaxScreenBinsX x kMaxScreenBinsX when square), bin_group_items per 256-thread workgroup.
 const uint kMaxScreenBinsX = 64u;
 const uint kScreenBins = kMaxScreenBinsX * kMaxScreenBinsX;  // the most bins, and the buffers' size
+
+// Items (particles, or survivors) per workgroup of the binning passes: enough workgroups to fill
+// a big GPU (kBinGroups), each of kLeastBinGroupItems to kMostBinGroupItems items, so that the
+// shared tallies save the most global atomics where there are most items (of 4096 bins, 4096
+// random particles touch ~2600 and 16384 touch ~4000: 2.6x fewer global atomics an item). The
+// shaders work it out from the count they bin, which for the survivor list only the GPU knows.
+const uint kBinGroups = 2048u;
+const uint kLeastBinGroupItems = 1024u;
+const uint kMostBinGroupItems = 16384u;
+VKI_FN uint bin_group_items(uint items) {
+  uint wanted = items / kBinGroups + (items % kBinGroups != 0u ? 1u : 0u);
+  return clamp((wanted + 255u) / 256u * 256u, kLeastBinGroupItems, kMostBinGroupItems);
+}
 
 // Shared key tiles (rasterize_tiles.comp): bins of kBinTileSide x kBinTileSide pixels, whose keys
 // (32 KiB) a workgroup holds in shared memory while it draws up to kSegmentParticles of the

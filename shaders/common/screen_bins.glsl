@@ -6,9 +6,9 @@
 // particle's index at its bin's cursor. The order within a bin is whatever the atomics give; the
 // keys' min does not depend on it, so the image is the same bit for bit.
 //
-// Each workgroup takes bin_group_particles consecutive particles and tallies them in shared
-// memory first, so global atomics are one per bin per workgroup rather than one per particle:
-// the host gives the workgroups more particles when there are many (and bins to match).
+// Each workgroup takes bin_group_items consecutive particles and tallies them in shared memory
+// first, so global atomics are one per bin per workgroup rather than one per particle: the
+// workgroups take more particles when there are many (raster_params.glsl).
 //
 // The same passes also sort occlusion culling's survivor list (kBinSurvivors): its spheres
 // are binned by the bins stored in BinOf as they were listed (store_survivor), and the order
@@ -58,21 +58,25 @@ uint item_bin(uint item, bool stored) {
   return bin;
 }
 
-// Tallies this workgroup's items, [first, first + count), in local_count.
-void tally_bins(bool stored, out uint first, out uint count) {
+// Tallies this workgroup's items, [first, first + count), in local_count; false (and nothing
+// tallied) where the workgroup has none. The grid is rounded up, and for the survivor list sized
+// for the most it could hold (ComputeRasterizer::record_screen_bins), so groups past the items
+// return at once, the whole workgroup alike, before their first item (which overflows 32 bits
+// near 2^32 particles) is used.
+bool tally_bins(bool stored, out uint first, out uint count) {
+  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint total = binned_items(), per_group = bin_group_items(total);
+  uint groups = total / per_group + (total % per_group != 0u ? 1u : 0u);
+  first = group * per_group;
+  count = group < groups ? min(per_group, total - first) : 0u;
+  if (count == 0u) return false;
   uint lane = gl_LocalInvocationID.x;
   for (uint b = lane; b < bin_count(); b += 256u) local_count[b] = 0u;
   barrier();
-  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  uint total = binned_items(), per_group = pc.params.bin_group_particles;
-  // The grid may round up to groups past the items, which take none (and whose first item
-  // would overflow 32 bits near 2^32 particles).
-  uint groups = total / per_group + (total % per_group != 0u ? 1u : 0u);
-  first = group < groups ? group * per_group : 0u;
-  count = group < groups ? min(per_group, total - first) : 0u;
   for (uint offset = lane; offset < count; offset += 256u)
     atomicAdd(local_count[item_bin(first + offset, stored)], 1u);
   barrier();
+  return true;
 }
 
 #endif

@@ -225,15 +225,16 @@ TEST_F(ComputeRasterizerTest, SharedTilesGiveTheSameImage) {
 // Past two million particles the binning workgroups take more than 1024 each (up to 16384):
 // the same image as without bins, with and without shared tiles.
 TEST_F(ComputeRasterizerTest, BigBinningGroupsGiveTheSameImage) {
-  EXPECT_EQ(bin_group_particles(1), 1024u);
-  EXPECT_EQ(bin_group_particles(2048 * 1024), 1024u);
-  EXPECT_EQ(bin_group_particles(2048 * 1024 + 1), 1280u);
-  EXPECT_EQ(bin_group_particles(100000000), 16384u);
-  EXPECT_EQ(bin_group_particles(UINT32_MAX - 1), 16384u);
+  EXPECT_EQ(glsl::bin_group_items(1), 1024u);
+  EXPECT_EQ(glsl::bin_group_items(2048 * 1024), 1024u);
+  EXPECT_EQ(glsl::bin_group_items(2048 * 1024 + 1), 1280u);
+  EXPECT_EQ(glsl::bin_group_items(100000000), 16384u);
+  EXPECT_EQ(glsl::bin_group_items(UINT32_MAX - 1), 16384u);
+  EXPECT_EQ(bin_groups(100000000), 6104u);
   Particles p = random_particles(3000017, 13);
   for (Sphere& s : p.spheres) s.radius *= 0.1;
   p.spheres[17].z = std::nan("");
-  ASSERT_EQ(bin_group_particles(p.size()), 1536u);
+  ASSERT_EQ(glsl::bin_group_items(static_cast<uint32_t>(p.size())), 1536u);
   FrameRequest r = full_request(p, 150, 110, View::Iso);
   r.want_ids = true;
   Frame off = ComputeRasterizer(context(), {.screen_bins = ScreenBins::Off}).render(p, r);
@@ -243,6 +244,21 @@ TEST_F(ComputeRasterizerTest, BigBinningGroupsGiveTheSameImage) {
     EXPECT_TRUE(on.screen_binned);
     expect_same_frame(on, off);
     EXPECT_EQ(on.counts.skipped, 1u);
+  }
+}
+
+// The survivor list is binned in a grid sized before its count is known: as many workgroups as
+// any count up to the list's capacity needs, at most 2048 until each takes 16384 items.
+TEST(ScreenBinGroups, TheSurvivorListsGridHoldsAnyCount) {
+  EXPECT_EQ(most_bin_groups(0), 0u);
+  EXPECT_EQ(most_bin_groups(1), 1u);
+  EXPECT_EQ(most_bin_groups(1025), 2u);
+  EXPECT_EQ(most_bin_groups(100000000), 6104u);
+  EXPECT_EQ(most_bin_groups(uint64_t{1} << 31), 131072u);
+  for (uint64_t capacity : {uint64_t{3000}, uint64_t{2048 * 1024 + 1}, uint64_t{40000000}}) {
+    uint64_t most = 0;
+    for (uint64_t n = 0; n <= capacity; n += 1 + n / 4096) most = std::max(most, bin_groups(n));
+    EXPECT_EQ(std::max(most, bin_groups(capacity)), most_bin_groups(capacity)) << capacity;
   }
 }
 
