@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Occlusion culling's knobs on one scene, as one markdown table: input order (random, Morton)
 # x pass 1's streams (--cull-streams: 1 = input order, 0 = the default) x the first pass's
-# sample (--marked-runs-every), each row bench_render's medians. The rows the thirty-third
-# session could not run on a GPU (docs/performance.md, "Marks as pass 1 goes"). The knobs act
+# sample (--marked-runs-every: one run of 8 particles in every N; 1 marks every particle first),
+# each row bench_render's medians, after one untimed run of the default (a GPU just started runs
+# its first frames slow: docs/performance.md, the forty-third session's rows). The knobs act
 # where the survivors are listed: on a GPU by default, on a CPU device with SURVIVORS=list.
 #
 #   bench/occlusion_sweep.sh [BUILD_DIR]   (default: build; env: PARTICLES=random:100000000
 #                                           SIZE=4096x4096 REPEAT=5 DEVICE=gpu SURVIVORS=auto
-#                                           ORDERS="input morton" STREAMS="1 0" EVERY="2 4 8")
+#                                           ORDERS="input morton" STREAMS="0" EVERY="1 2 3 4 8")
 set -euo pipefail
 BUILD=${1:-build}
 BIN=$BUILD/bench/bench_render
@@ -17,10 +18,12 @@ REPEAT=${REPEAT:-5}
 DEVICE=${DEVICE:-gpu}
 SURVIVORS=${SURVIVORS:-auto}
 read -ra ORDERS <<< "${ORDERS:-input morton}"
-read -ra STREAMS <<< "${STREAMS:-1 0}"
-read -ra EVERY <<< "${EVERY:-2 4 8}"
+read -ra STREAMS <<< "${STREAMS:-0}"
+read -ra EVERY <<< "${EVERY:-1 2 3 4 8}"
 [[ -x $BIN ]] || { echo "occlusion_sweep: no $BIN (build bench_render first)" >&2; exit 2; }
 
+"$BIN" --device "$DEVICE" --particles "$PARTICLES" --size "$SIZE" --repeat "$REPEAT" \
+  --occlusion-culling on --occlusion-survivors "$SURVIVORS" >/dev/null
 echo "| order | streams | runs marked first, one in | render ms | first marks | cull |" \
   "survivors | of which sort | occluded |"
 echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
