@@ -5,6 +5,7 @@
 #   STAGES="tests readback render billion interop accuracy pipelines demo" bash ci/gpu-run.sh
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
+# sweep (not in the default): bench/occlusion_sweep.sh, the first marks' sample in both orders.
 # quick (not in the default; its parts quick-tests, quick-demo, quick-render are stages too): what
 # the open issues wait on, for a call of a few minutes: the tests that have not yet run on a GPU
 # (QUICK_TESTS), the demo at K = 10 on one rank and on DEMO_RANKS (default 4) ranks sharing the
@@ -97,6 +98,11 @@ if [[ $stages == *" quick-render "* ]]; then
         sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
     done
   done
+fi
+if [[ $stages == *" sweep "* ]]; then
+  # Occlusion culling's first-marks sample and streams at 100M @4096², random and Morton order
+  # (bench/occlusion_sweep.sh's defaults, one markdown table): what decides the sample's default.
+  bash bench/occlusion_sweep.sh "$B" | tee "$out/occlusion_sweep.md"
 fi
 if [[ $stages == *" tests "* ]]; then
   echo "== the suite on the GPU"
