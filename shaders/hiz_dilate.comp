@@ -47,7 +47,8 @@ void main() {
   }
   // Both in one word, their top 16 bits each (the float's sign, exponent and 7 bits of its
   // mantissa; no mark stays 0xffff, beyond every depth): a test as safe, a relative step of
-  // 1/128, and a third of the bytes, which the culling pass reads at random where the input is.
+  // 1/128, and half the bytes of the two words, which the culling pass reads at random where the
+  // input is.
   uint word = hiz_word(uvec2(tile)), words = tiles.x * tiles.y;
   hiz.v[words + word] = near >> 16u | far & 0xffff0000u;
 }
