@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--marked-runs-every", marked_runs_every,
                  "Occlusion culling with a survivor list: the first pass marks one run of 8 "
-                 "particles in every N (0: the default)")
+                 "particles in every N (0: the default, 2)")
       ->capture_default_str();
   app.add_option("--cull-streams", cull_streams,
                  "Occlusion culling with a survivor list: pass 1 reads from N places of the input "

@@ -96,7 +96,7 @@ struct RasterOptions {
   // after the first, so that its one-word test sees the marks of the parts before; 0: kCullParts.
   uint32_t cull_parts = 0;
 };
-constexpr uint32_t kMarkedRunsEvery = 4, kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
+constexpr uint32_t kMarkedRunsEvery = 2, kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
 constexpr uint32_t kMostCullParts = 64;
 // The culling pass keeps room to queue the index of every particle a thread tests (4 bytes
