@@ -33,6 +33,7 @@ nlohmann::json describe(const vk::DeviceInfo& d) {
         {"device_local_heap_bytes", d.device_local_heap_bytes},
         {"max_compute_work_group_count", d.max_compute_work_group_count},
         {"max_compute_work_group_invocations", d.max_compute_work_group_invocations},
+        {"subgroup_size", d.subgroup_size},
         {"timestamp_period_ns", d.timestamp_period_ns}}},
       {"features",
        {{"shader_int64", d.shader_int64},
@@ -41,6 +42,7 @@ nlohmann::json describe(const vk::DeviceInfo& d) {
         {"buffer_device_address", d.buffer_device_address},
         {"scalar_block_layout", d.scalar_block_layout},
         {"timestamps", d.compute_queue_has_timestamps},
+        {"compute_full_subgroups", d.compute_full_subgroups},
         {"external_memory_fd", d.external_memory_fd},
         {"external_semaphore_fd", d.external_semaphore_fd}}},
       {"usable", missing.empty()},
@@ -87,10 +89,11 @@ void print_text(const std::vector<vk::DeviceInfo>& devices, long chosen) {
         d.device_local_heap_bytes / 1073741824.0);
     std::printf(
         "    64-bit buffer atomics %s, timeline semaphores %s, device addresses %s, timestamps "
-        "%s\n    external memory fd %s, external semaphore fd %s\n",
+        "%s\n    subgroups of %u, full subgroups %s, external memory fd %s, external semaphore fd "
+        "%s\n",
         yes(d.buffer_int64_atomics), yes(d.timeline_semaphore), yes(d.buffer_device_address),
-        yes(d.compute_queue_has_timestamps), yes(d.external_memory_fd),
-        yes(d.external_semaphore_fd));
+        yes(d.compute_queue_has_timestamps), d.subgroup_size, yes(d.compute_full_subgroups),
+        yes(d.external_memory_fd), yes(d.external_semaphore_fd));
     for (const auto& m : missing) std::printf("    unusable: lacks %s\n", m.c_str());
   }
 }

@@ -139,12 +139,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
   if (info.shared_int64_atomics &&
       info.max_compute_shared_memory >= glsl::kBinTilePixels * sizeof(uint64_t))
     tile_pass_ = &context.pipeline(shaders::rasterize_tiles(), sizeof(uint64_t), pass1_constants());
-  const bool cpu_device = info.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.renderer == Renderer::Compute && options.occlusion_culling != OcclusionCulling::Off) {
     const OcclusionSurvivors survivors = options.occlusion_survivors;
-    const bool list = survivors == OcclusionSurvivors::List ||
-                      survivors == OcclusionSurvivors::Binned ||
-                      (survivors == OcclusionSurvivors::Auto && !cpu_device);
+    const bool list = survivors_listed(survivors, info);
     if (list) {
       marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
@@ -156,7 +153,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
     occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
     occluded_pass_ =
-        list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion)
+        list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion,
+                                 true)
              : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
     if (list) {
@@ -244,6 +242,21 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
 
 uint64_t ComputeRasterizer::hiz_buffer_bytes(const FrameRequest& request) const {
   return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1);
+}
+
+bool survivors_listed(OcclusionSurvivors survivors, const vk::DeviceInfo& device) {
+  const bool full_subgroups = vk::full_subgroups_of(device, kSmallGroup);
+  const bool asked =
+      survivors == OcclusionSurvivors::List || survivors == OcclusionSurvivors::Binned;
+  VKI_REQUIRE(!asked || full_subgroups, UsageError,
+              "--occlusion-survivors "
+                  << (survivors == OcclusionSurvivors::List ? "list" : "binned")
+                  << ": the device cannot require full subgroups of " << kSmallGroup
+                  << " invocations (subgroup size " << device.subgroup_size
+                  << ", computeFullSubgroups " << (device.compute_full_subgroups ? "on" : "off")
+                  << "); use workgroup");
+  return asked || (survivors == OcclusionSurvivors::Auto &&
+                   device.type != VK_PHYSICAL_DEVICE_TYPE_CPU && full_subgroups);
 }
 
 uint64_t bin_groups(uint64_t items) {

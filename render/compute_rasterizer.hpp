@@ -32,6 +32,13 @@ enum class Readback { Now, Later };
 uint64_t bin_groups(uint64_t items);
 uint64_t most_bin_groups(uint64_t capacity);
 
+// Whether occlusion culling lists its survivors for a pass of their own on `device`
+// (OcclusionSurvivors): auto on GPUs. The list's culling pass lays out its queues by subgroup
+// (rasterize_occluded_list.comp), so it needs its subgroups full, which Vulkan promises only to a
+// pipeline that asks (vk::full_subgroups_of): where the device cannot, auto gathers them per
+// workgroup and list or binned are refused (UsageError).
+bool survivors_listed(OcclusionSurvivors survivors, const vk::DeviceInfo& device);
+
 // Whether a binned frame of this size can draw pass 1 in shared key tiles: its bins of
 // kBinTileSide x kBinTileSide pixels number at most kScreenBins (images up to 16.7 Mpixels).
 bool shared_tiles_fit(uint32_t width, uint32_t height);

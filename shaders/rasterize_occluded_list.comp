@@ -31,9 +31,10 @@ layout(constant_id = 7) const uint kCullBatches = 1u;
 // exact test, the marks and the list's slots run outside the batches' loop, with every lane busy
 // and without raising the loop's registers. Their indices; a kept one's top bit set where large
 // (handed to pass 2 already, so only marked): a chunk holds at most 2^31 particles
-// (kMostChunkParticles). The pass assumes full subgroups, which devices give a workgroup whose
-// size (128) is a multiple of the subgroup size, though Vulkan promises it only for SPIR-V 1.6 or
-// with VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT.
+// (kMostChunkParticles). The queues need full subgroups (gl_NumSubgroups x gl_SubgroupSize = 128
+// invocations), which Vulkan promises only to a pipeline that asks: this one does
+// (VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT; survivors_listed in
+// render/compute_rasterizer.hpp).
 shared uint queued_index[128u * kCullBatches];
 const uint kQueuedLarge = 0x80000000u;
 // The workgroup's counts: skipped and culled, large and splats (16 bits each), occluded.

@@ -10,7 +10,7 @@ namespace vki::vk {
 
 ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spirv,
                                  uint32_t push_constant_bytes,
-                                 std::span<const uint32_t> specialization)
+                                 std::span<const uint32_t> specialization, bool full_subgroups)
     : context_(context),
       push_constant_bytes_(push_constant_bytes),
       spirv_(spirv),
@@ -36,6 +36,11 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spi
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     info.stage.module = module;
     info.stage.pName = "main";
+    if (full_subgroups) {
+      if (!context.info().compute_full_subgroups)
+        throw VulkanError(VK_ERROR_FEATURE_NOT_PRESENT, "a pipeline of full subgroups");
+      info.stage.flags = VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT_EXT;
+    }
     std::vector<VkSpecializationMapEntry> entries;
     for (uint32_t id = 0; id < specialization.size(); ++id)
       entries.push_back({id, id * 4u, sizeof(uint32_t)});

@@ -24,8 +24,11 @@ struct PipelineStatistic {
 class ComputePipeline {
  public:
   // `specialization`: values of the shader's 32-bit specialization constants 0, 1, ...
+  // `full_subgroups`: every subgroup launched with all its invocations active, which a shader
+  // that lays out shared memory by gl_SubgroupID * gl_SubgroupSize needs; only where
+  // full_subgroups_of(the device, the workgroup's width) (VulkanError otherwise).
   ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
-                  std::span<const uint32_t> specialization = {});
+                  std::span<const uint32_t> specialization = {}, bool full_subgroups = false);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;

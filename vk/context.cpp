@@ -197,6 +197,11 @@ Context::Context(const ContextOptions& options) {
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR, f12.pNext);
     executable.pipelineExecutableInfo = VK_TRUE;
     if (pipeline_statistics_) f12.pNext = &executable;
+    // Pipelines that require full subgroups (DeviceInfo::compute_full_subgroups).
+    auto sizes = make<VkPhysicalDeviceSubgroupSizeControlFeatures>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_SIZE_CONTROL_FEATURES, f12.pNext);
+    sizes.computeFullSubgroups = VK_TRUE;
+    if (info_.compute_full_subgroups) f12.pNext = &sizes;
     auto features =
         make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     features.features.shaderInt64 = VK_TRUE;
@@ -210,6 +215,8 @@ Context::Context(const ContextOptions& options) {
     if (graphics_renderer_) extensions.push_back(VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME);
     if (pipeline_statistics_)
       extensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+    if (info_.compute_full_subgroups)
+      extensions.push_back(VK_EXT_SUBGROUP_SIZE_CONTROL_EXTENSION_NAME);
 
     auto device_info = make<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features);
     device_info.queueCreateInfoCount = 1;
@@ -240,11 +247,13 @@ Context::~Context() { release(); }
 
 const ComputePipeline& Context::pipeline(std::span<const uint32_t> spirv,
                                          uint32_t push_constant_bytes,
-                                         std::vector<uint32_t> specialization) {
+                                         std::vector<uint32_t> specialization,
+                                         bool full_subgroups) {
   std::lock_guard lock(pipelines_mutex_);
   std::unique_ptr<ComputePipeline>& slot = pipelines_[{spirv.data(), specialization}];
   if (!slot)
-    slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes, specialization);
+    slot = std::make_unique<ComputePipeline>(*this, spirv, push_constant_bytes, specialization,
+                                             full_subgroups);
   return *slot;
 }
 

@@ -64,9 +64,11 @@ class Context {
 
   // The compute pipeline of an embedded shader, created on first use and shared by every user
   // of this context (pipeline creation compiles the shader: on lavapipe that costs milliseconds).
-  // `specialization` gives the shader's 32-bit specialization constants 0, 1, ... in order.
+  // `specialization` gives the shader's 32-bit specialization constants 0, 1, ... in order;
+  // `full_subgroups`: see ComputePipeline (a shader is always asked for the same way).
   const ComputePipeline& pipeline(std::span<const uint32_t> spirv, uint32_t push_constant_bytes,
-                                  std::vector<uint32_t> specialization = {});
+                                  std::vector<uint32_t> specialization = {},
+                                  bool full_subgroups = false);
   // Every pipeline pipeline() has created (each knows its specialization constants).
   std::vector<const ComputePipeline*> pipelines() const;
 

@@ -21,6 +21,11 @@ std::vector<std::string> missing_required_features(const DeviceInfo& d) {
   return missing;
 }
 
+bool full_subgroups_of(const DeviceInfo& device, uint32_t width) {
+  return device.compute_full_subgroups && device.subgroup_size > 0 &&
+         width % device.subgroup_size == 0;
+}
+
 const char* device_type_name(VkPhysicalDeviceType type) {
   switch (type) {
     case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
@@ -68,8 +73,10 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
       make<VkPhysicalDeviceIDProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES, &driver);
   auto maintenance3 = make<VkPhysicalDeviceMaintenance3Properties>(
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &id);
-  auto props = make<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
-                                                 &maintenance3);
+  auto subgroups = make<VkPhysicalDeviceSubgroupProperties>(
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES, &maintenance3);
+  auto props =
+      make<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroups);
   vkGetPhysicalDeviceProperties2(physical, &props);
   const VkPhysicalDeviceLimits& limits = props.properties.limits;
   d.name = props.properties.deviceName;
@@ -86,6 +93,7 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
   d.max_compute_shared_memory = limits.maxComputeSharedMemorySize;
   d.max_push_constants_size = limits.maxPushConstantsSize;
   d.timestamp_period_ns = limits.timestampPeriod;
+  d.subgroup_size = subgroups.subgroupSize;
   // Driver properties are core only from 1.2; older devices leave the strings empty.
   if (d.api_version >= VK_API_VERSION_1_2) {
     d.driver_name = driver.driverName;
@@ -111,12 +119,25 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
     }
   }
 
+  uint32_t extension_count = 0;
+  vkEnumerateDeviceExtensionProperties(physical, nullptr, &extension_count, nullptr);
+  std::vector<VkExtensionProperties> extensions(extension_count);
+  vkEnumerateDeviceExtensionProperties(physical, nullptr, &extension_count, extensions.data());
+  d.external_memory_fd = has_extension(extensions, VK_KHR_EXTERNAL_MEMORY_FD_EXTENSION_NAME);
+  d.external_semaphore_fd = has_extension(extensions, VK_KHR_EXTERNAL_SEMAPHORE_FD_EXTENSION_NAME);
+
   if (d.api_version >= VK_API_VERSION_1_2) {
+    // Subgroup size control: the instance asks for Vulkan 1.2, so through its extension.
+    const bool size_control =
+        has_extension(extensions, VK_EXT_SUBGROUP_SIZE_CONTROL_EXTENSION_NAME);
+    auto sizes = make<VkPhysicalDeviceSubgroupSizeControlFeatures>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_SIZE_CONTROL_FEATURES);
     auto f12 = make<VkPhysicalDeviceVulkan12Features>(
-        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES);
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, size_control ? &sizes : nullptr);
     auto features =
         make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12);
     vkGetPhysicalDeviceFeatures2(physical, &features);
+    d.compute_full_subgroups = size_control && sizes.computeFullSubgroups;
     d.shader_int64 = features.features.shaderInt64;
     d.buffer_int64_atomics = f12.shaderBufferInt64Atomics;
     d.shared_int64_atomics = f12.shaderSharedInt64Atomics;
@@ -125,12 +146,6 @@ DeviceInfo query_device_info(VkPhysicalDevice physical, uint32_t index) {
     d.scalar_block_layout = f12.scalarBlockLayout;
   }
 
-  uint32_t extension_count = 0;
-  vkEnumerateDeviceExtensionProperties(physical, nullptr, &extension_count, nullptr);
-  std::vector<VkExtensionProperties> extensions(extension_count);
-  vkEnumerateDeviceExtensionProperties(physical, nullptr, &extension_count, extensions.data());
-  d.external_memory_fd = has_extension(extensions, VK_KHR_EXTERNAL_MEMORY_FD_EXTENSION_NAME);
-  d.external_semaphore_fd = has_extension(extensions, VK_KHR_EXTERNAL_SEMAPHORE_FD_EXTENSION_NAME);
   return d;
 }
 

@@ -46,7 +46,14 @@ struct DeviceInfo {
   // (the compute rasterizer's shared key tiles, render/compute_rasterizer.hpp).
   bool shared_int64_atomics = false;
   uint32_t max_compute_shared_memory = 0;
+  // Optional: compute pipelines that require full subgroups (Vulkan 1.3's computeFullSubgroups),
+  // possible for workgroups as wide as a multiple of subgroup_size (full_subgroups_of).
+  uint32_t subgroup_size = 0;
+  bool compute_full_subgroups = false;
 };
+
+// Whether a compute pipeline of workgroups `width` invocations wide may require full subgroups.
+bool full_subgroups_of(const DeviceInfo& device, uint32_t width);
 
 // Names of required features the device lacks; empty when the device is usable.
 std::vector<std::string> missing_required_features(const DeviceInfo& device);

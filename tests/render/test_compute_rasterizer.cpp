@@ -390,6 +390,40 @@ TEST(ParticleMemory, RefusalSaysHowMuchIsNeeded) {
   EXPECT_NO_THROW(check_particle_memory(info, p, true, 50000, 100 * 50));
 }
 
+// The survivor list's culling pass needs full subgroups: where a device cannot promise them,
+// auto gathers per workgroup and an explicit list is refused, naming why.
+TEST(SurvivorList, NeedsFullSubgroups) {
+  vk::DeviceInfo gpu;
+  gpu.type = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+  gpu.subgroup_size = 32;
+  gpu.compute_full_subgroups = true;
+  EXPECT_TRUE(survivors_listed(OcclusionSurvivors::Auto, gpu));
+  EXPECT_TRUE(survivors_listed(OcclusionSurvivors::Binned, gpu));
+  EXPECT_FALSE(survivors_listed(OcclusionSurvivors::Workgroup, gpu));
+  vk::DeviceInfo cpu = gpu;
+  cpu.type = VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_FALSE(survivors_listed(OcclusionSurvivors::Auto, cpu));
+  EXPECT_TRUE(survivors_listed(OcclusionSurvivors::List, cpu));
+
+  vk::DeviceInfo no_full = gpu;
+  no_full.compute_full_subgroups = false;
+  vk::DeviceInfo wide = gpu;
+  wide.subgroup_size = 256;  // wider than the pass's workgroups of 128
+  for (const vk::DeviceInfo& device : {no_full, wide}) {
+    EXPECT_FALSE(survivors_listed(OcclusionSurvivors::Auto, device));
+    try {
+      survivors_listed(OcclusionSurvivors::List, device);
+      FAIL() << "expected UsageError";
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("--occlusion-survivors list: the device cannot "
+                                           "require full subgroups of 128 invocations"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_FALSE(vk::full_subgroups_of(vk::DeviceInfo{}, 128));  // subgroup size unknown
+}
+
 TEST_F(ComputeRasterizerTest, SharedBufferRenderMatchesReference) {
   // Zero copy: float32 positions relative to an origin near the scene, in a buffer another API
   // would write; the renderer reads them in place.
