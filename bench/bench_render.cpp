@@ -6,7 +6,7 @@
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
 //                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
-//                [--cull-batches N]
+//                [--cull-batches N] [--occluder-history on|off]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   uint32_t marked_runs_every = 0, cull_streams = 0, cull_batches = 0, cull_parts = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
+  std::string occluder_history = "off";
   std::string survivors = "auto", pixel_batch = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
@@ -84,6 +85,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--early-depth-test", early_depth_test,
                  "on | off (read a pixel's key before its atomicMin)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--occluder-history", occluder_history,
+                 "on | off (culled frames mark the frame before's front first; every timed frame "
+                 "follows one of the same scene, the best case)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--occlusion-culling", occlusion,
@@ -157,6 +163,7 @@ int main(int argc, char** argv) {
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
+    options.occluder_history = occluder_history == "on";
     options.occlusion_culling = vki::parse_occlusion_culling(occlusion);
     options.occlusion_survivors = vki::parse_occlusion_survivors(survivors);
     options.pixel_batch = vki::parse_pixel_batch(pixel_batch);
@@ -166,7 +173,7 @@ int main(int argc, char** argv) {
     std::vector<double> occluders, occlusion_cull, occlusion_survivors, survivor_binning;
     vki::FrameCounts counts;
     bool binned = false, tiles = false, deferred = false, occluding = false,
-         survivors_binned = false, pixels_batched = false;
+         survivors_binned = false, pixels_batched = false, history = false;
     for (int i = 0; i < repeat; ++i) {
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
@@ -187,6 +194,7 @@ int main(int argc, char** argv) {
       occluding = f.occlusion_culled;
       survivors_binned = f.survivors_binned;
       pixels_batched = f.pixels_batched;
+      history = f.occluder_history;
     }
     nlohmann::json out = {
         {"device", context.info().name},
@@ -211,6 +219,7 @@ int main(int argc, char** argv) {
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},
         {"survivors_binned", survivors_binned},
+        {"occluder_history", history},
         {"pixels_batched", pixels_batched},
         {"in_view", counts.in_view()},
         {"occluded", counts.occluded},

@@ -157,6 +157,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
                                  true)
              : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
+    if (options.occluder_history)
+      history_pass_ = &context.pipeline(shaders::occluder_history(), sizeof(uint64_t));
     if (list) {
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -354,6 +356,11 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, s
   const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
+    if (chunk == 0 && marks_history_) {  // once a frame: the marks hold over every chunk
+      const vk::Grid tiles = vk::grid_for((hiz_tiles_ + kSmallGroup - 1) / kSmallGroup, max_groups);
+      history_pass_->dispatch(cb, &params, tiles.x, tiles.y);
+      vk::compute_to_compute_barrier(cb);
+    }
     const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
     const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
     const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
@@ -462,6 +469,11 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     vk::reserve(context_, hiz_, hiz_buffer_bytes(request), vk::MemoryIntent::DeviceLocal);
     dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
+    if (history_pass_ && deferred) {
+      hiz_tiles_ = uint64_t{p.hiz_blocks_x} * hiz_blocks_down(request) * 4;
+      vk::reserve(context_, history_, hiz_tiles_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+      p.history = history_.address();
+    }
     if (survivors_pass_) {
       vk::reserve(context_, survivors_, survivor_list_bytes(largest_chunk_),
                   vk::MemoryIntent::DeviceLocal);
@@ -515,6 +527,9 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   // between them), `last` ends the deferred shading after them.
   const uint32_t rastered = chunk_stamp(chunks_.size(), kBinsStart), last = rastered + 1;
   vk::Timestamps timestamps(context_, last + 1);
+  marks_history_ =
+      p.history && history_width_ == request.width && history_height_ == request.height;
+  frame.occluder_history = frame.occluder_history || marks_history_;
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);
@@ -530,6 +545,10 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     }
     timestamps.write(cb, last);
   });
+  if (p.history) {
+    history_width_ = request.width;
+    history_height_ = request.height;
+  }
   if (!frame.timings.render_ms) {
     frame.timings.render_ms = timestamps.elapsed_ms(0, last);
     if (deferred) frame.timings.shading_ms = timestamps.elapsed_ms(rastered, last);

@@ -135,6 +135,12 @@ class ComputeRasterizer {
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   const vk::ComputePipeline* dilate_pass_ = nullptr;     // and dilates the first marks for it
   uint64_t dilate_groups_ = 0;                           // dilate_pass_'s, for this frame's size
+  // RasterOptions::occluder_history: its pass, and the frame size whose shading last wrote
+  // history_ (0 x 0: none), whose marks this frame makes first where its size is the same.
+  const vk::ComputePipeline* history_pass_ = nullptr;
+  uint32_t history_width_ = 0, history_height_ = 0;
+  uint64_t hiz_tiles_ = 0;  // this frame's, with the tiles of its hiz blocks past the image
+  bool marks_history_ = false;
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only
@@ -147,6 +153,7 @@ class ComputeRasterizer {
   // bins' segments for the shared-tile pass.
   vk::Buffer order_, bin_of_, bins_, segments_;
   vk::Buffer hiz_;        // occlusion culling: the hiz marks (common/hiz.glsl)
+  vk::Buffer history_;    // and the particle a hiz tile showed (occluder_history.comp)
   vk::Buffer survivors_;  // and the survivor list
   // Its screen-binned order: each footprint's bin, the bins' tallies, a slot per footprint.
   vk::Buffer survivor_bin_of_, survivor_bins_, survivor_order_;

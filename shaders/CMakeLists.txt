@@ -2,7 +2,8 @@
 # embeds the words in the library (generated sources, never looked up at run time).
 set(VKINSITU_SHADERS rasterize_small rasterize_occluded rasterize_occluded_list rasterize_survivors
                      rasterize_tiles rasterize_large
-                     screen_bins_count bin_scan screen_bins_scatter occluders hiz_dilate
+                     screen_bins_count bin_scan screen_bins_scatter occluders occluder_history
+                     hiz_dilate
                      shade decode combine)
 # Graphics stages, with their extension; the accessor is the name without it.
 set(VKINSITU_GRAPHICS_SHADERS sphere_quad.vert sphere_ray.frag)

@@ -21,8 +21,5 @@ void main() {
       (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 128u + gl_LocalInvocationID.x;
   uint index = (thread / kMarkedRun) * kMarkedRun * kMarkedRunsEvery + thread % kMarkedRun;
   if (index >= p.count) return;
-  vec4 sphere = Spheres(p.spheres).s[index];
-  if (!sphere_valid(sphere)) return;
-  vec3 c = camera_center(sphere);
-  if (!splat_rule(c, sphere.w)) mark_occluder(c, sphere.w);
+  mark_sphere(Spheres(p.spheres).s[index]);
 }

@@ -17,18 +17,22 @@ void main() {
   if (pixel >= uint64_t(p.width) * p.height) return;
   Keys at = Keys(p.keys + pixel * 8ul);  // images may hold more than 2^32 key words' bytes
   uint64_t key = at.k[0];
+  int i = int(pixel % p.width), j = int(pixel / p.width);
+  // The occluder history: the particle seen at each hiz tile's first pixel (none: ~0u), whose
+  // sphere occluder_history.comp marks first in the next frame.
+  uvec2 tile = uvec2(i, j) / kHizTileSide;
+  if (p.history != 0ul && all(equal(uvec2(i, j), tile * kHizTileSide)))
+    History(p.history).v[tile.y * p.hiz_blocks_x * 2u + tile.x] =
+        key == 0xfffffffffffffffful ? ~0u : uint(key);
   if (key == 0xfffffffffffffffful) return;
   uint particle = uint(key);
-  RasterParams q = p;
-  for (uint k = 1u; k < p.chunks && particle - q.first_index >= q.count; ++k)
-    q = RasterParams(uint64_t(pc.params) + uint64_t(k) * kRasterParamsBytes);
+  RasterParams q = chunk_of(particle);
   uint index = particle - q.first_index;
   vec4 sphere = Spheres(q.spheres).s[index];
   vec3 c = camera_center(sphere);
   float r = sphere.w;
   float t = uintBitsToFloat(uint(key >> 32));
   bool splat = splat_rule(c, r);  // a splat is lit along the ray to its center
-  int i = int(pixel % p.width), j = int(pixel / p.width);
   vec3 d = splat ? normalize(c) : pixel_ray(i, j);
   at.k[0] = (key & 0xffffffff00000000ul) | shaded_payload(q, index, t, d, c, r, splat);
 }

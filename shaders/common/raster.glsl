@@ -18,6 +18,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) readonly buffer Sp
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Scalars { float v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer History { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BinOf { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer ScreenBins {
@@ -60,6 +61,15 @@ pc;
 // Row j of the key image, addressed on its own so that images of more than 2^32 pixels index
 // correctly.
 Keys key_row(uint j) { return Keys(pc.params.keys + (uint64_t(j) * pc.params.width) * 8ul); }
+
+// The frame's RasterParams of the chunk that holds frame particle `particle` (first_index +
+// index): pc.params is the first chunk's, the others follow it; the last where none holds it.
+RasterParams chunk_of(uint particle) {
+  RasterParams q = pc.params;
+  for (uint k = 1u; k < pc.params.chunks && particle - q.first_index >= q.count; ++k)
+    q = RasterParams(uint64_t(pc.params) + uint64_t(k) * kRasterParamsBytes);
+  return q;
+}
 
 // The counter slot `n` (any number: it is reduced modulo kCounterSlots).
 RasterCounters counter_slot(uint n) {

@@ -55,8 +55,9 @@ layout(buffer_reference, scalar, buffer_reference_align = 8) readonly buffer Ras
                              // marks, or 0
   uint64_t survivors;        // Survivors (survivor_list.glsl) of occlusion culling on GPUs, or 0
   uint64_t survivor_bin_of;  // uint screen bin per survivor slot, stored with it, or 0 (unbinned)
+  uint64_t history;  // occluder history (occluder_history.comp): uint particle per hiz tile, or 0
 };
-const uint kRasterParamsBytes = 256u;
+const uint kRasterParamsBytes = 264u;
 
 // Occlusion culling (common/hiz.glsl): spheres mark the kHizTileSide x kHizTileSide pixel tiles
 // (the hiz) that their silhouettes cover with an upper bound of their depth there, each tile

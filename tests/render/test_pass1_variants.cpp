@@ -374,5 +374,40 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
   expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
 }
 
+// The marks of the frame before (RasterOptions::occluder_history) change only what is culled
+// early: frames of moved particles, of fewer, and of another size draw and count what a
+// rasterizer without them draws, in one chunk and in several; a size the last frame did not
+// have takes none.
+TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
+  auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
+  Particles moved = p, fewer = p;
+  for (size_t i = 0; i < moved.size(); ++i) moved.spheres[i].x += 0.02 * std::sin(double(i));
+  fewer.spheres.resize(p.size() / 3);
+  if (!fewer.scalar.empty()) fewer.scalar.resize(fewer.spheres.size());
+  if (!fewer.global_index.empty()) fewer.global_index.resize(fewer.spheres.size());
+  FrameRequest smaller = r;
+  smaller.width = 97;
+  for (uint64_t chunk : {uint64_t{0}, uint64_t{3000}}) {
+    SCOPED_TRACE(testing::Message() << "chunk particles " << chunk);
+    RasterOptions plain = {.occlusion_culling = OcclusionCulling::On,
+                           .occlusion_survivors = OcclusionSurvivors::List,
+                           .chunk_particles = chunk};
+    RasterOptions history = plain;
+    history.occluder_history = true;
+    ComputeRasterizer with(context(), history), without(context(), plain);
+    EXPECT_FALSE(with.render(p, r).occluder_history);  // no frame before
+    for (const Particles* next : {&moved, &fewer, &p}) {
+      const Frame a = with.render(*next, r), b = without.render(*next, r);
+      EXPECT_TRUE(a.occluder_history);
+      expect_same_frame(a, b);
+      EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+    }
+    const Frame other = with.render(p, smaller);
+    EXPECT_FALSE(other.occluder_history);
+    expect_same_frame(other, without.render(p, smaller));
+    EXPECT_FALSE(with.render(p, r).occluder_history);  // the last frame's size was another
+  }
+}
+
 }  // namespace
 }  // namespace vki::test
