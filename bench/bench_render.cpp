@@ -6,7 +6,7 @@
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
 //                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
-//                [--cull-batches N] [--occluder-history on|off]
+//                [--cull-batches N] [--occluder-history on|off] [--move F]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -43,6 +43,24 @@ nlohmann::json pipelines_json(const vki::vk::Context& context) {
   return pipelines;
 }
 
+// A simulation's step, for frames that follow each other (--move): each coordinate of each
+// particle moved by up to `fraction` of its radius, the same on every machine (a hash of the
+// particle, the step and the axis; no generator's sequence).
+void move_particles(vki::Particles& particles, double fraction, uint64_t step) {
+  for (size_t i = 0; i < particles.size(); ++i) {
+    vki::Sphere& s = particles.spheres[i];
+    double* axes[3] = {&s.x, &s.y, &s.z};
+    for (uint64_t axis = 0; axis < 3; ++axis) {
+      uint64_t h = (uint64_t{i} * 3 + axis) ^ (step * 0x9e3779b97f4a7c15ull);
+      h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;  // splitmix64's finalizer
+      h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+      h ^= h >> 31;
+      const double unit = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
+      *axes[axis] += (2.0 * unit - 1.0) * fraction * s.radius;
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,6 +76,7 @@ int main(int argc, char** argv) {
   std::string survivors = "auto", pixel_batch = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
+  double move = 0;
   app.add_option("--particles", spec, "Particle spec or file")->capture_default_str();
   app.add_option("--size", size, "Image size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--repeat", repeat, "Timed frames (after one warm-up)")
@@ -135,6 +154,11 @@ int main(int argc, char** argv) {
                "Adds \"pipelines\": the driver's statistics (registers, instructions) of each "
                "compute pipeline the frames used, null where the device reports none");
   app.add_option("--view", view, "iso | front | top | side")->capture_default_str();
+  app.add_option("--move", move,
+                 "Before each frame every particle moves by up to F of its radius along each axis "
+                 "(a simulation's step; 0: the same scene every frame)")
+      ->check(CLI::Range(0.0, 1.0e6))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return vki::run_reporting_errors("bench_render", [&] {
     vki::Particles particles = vki::load_particles(spec);
@@ -175,6 +199,7 @@ int main(int argc, char** argv) {
     bool binned = false, tiles = false, deferred = false, occluding = false,
          survivors_binned = false, pixels_batched = false, history = false;
     for (int i = 0; i < repeat; ++i) {
+      if (move > 0) move_particles(particles, move, static_cast<uint64_t>(i));
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
       render.push_back(f.timings.render_ms.value_or(0));
@@ -215,6 +240,7 @@ int main(int argc, char** argv) {
         {"cull_streams", cull_streams},
         {"cull_batches", cull_batches},
         {"cull_parts", cull_parts},
+        {"move", move},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},
         {"occlusion_survivors", survivors},
