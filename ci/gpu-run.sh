@@ -33,6 +33,8 @@ if ! . ci/gpu-env.sh; then
   exit 3  # "no Vulkan device", told apart from a failed stage (gpu-session.sh skips the rest)
 fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
+# The device as vkinsitu sees it: its subgroups decide the culling pass's path (survivors_listed).
+"$B/apps/vkinsitu" info > "$out/info.txt" 2>&1 && grep -m1 "subgroups of" "$out/info.txt"
 ldd "$B/apps/vkinsitu" | grep "not found" && echo "missing shared libraries (above)"
 
 # The example tests run the cmake the build was configured with (/usr/bin/cmake on Debian);
@@ -60,7 +62,7 @@ alternate_builds() {
 }
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
-  quick_tests='Executor|SortLast|Staging|ChangingSize|CudaPipelines|InsituCuda|gpu_mpi_pipelines|demo_cuda|Occlusion|FrameTimings'
+  quick_tests='Occlu|SurvivorList|ComputeRasterizerTest|Extremes|VkCore|FrameTimings'
   quick_tests=${QUICK_TESTS:-$quick_tests}
   ctest --test-dir "$B" -j 8 --output-on-failure --timeout 300 -E '^insitu_install_out_of_tree$' \
     -R "$quick_tests" > "$out/ctest_quick.txt" 2>&1 || status=1
