@@ -2,6 +2,7 @@ add_library(vkinsitu_render STATIC
   camera.cpp
   style.cpp
   compute_rasterizer.cpp
+  compute_rasterizer_record.cpp
   compute_rasterizer_upload.cpp
   raster_options.cpp
   graphics_sphere_pass.cpp)

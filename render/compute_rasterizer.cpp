@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstring>
 
+#include "render/compute_rasterizer_passes.hpp"
 #include "render/key.hpp"
 #include "shaders/common/raster_params.glsl"
 #include "shaders/spirv.hpp"
@@ -12,6 +13,9 @@
 #include "vk/timestamps.hpp"
 
 namespace vki {
+
+using namespace raster_frame;
+
 namespace {
 
 struct DecodePush {
@@ -19,32 +23,13 @@ struct DecodePush {
   uint32_t pixels, background_rgba;
 };
 
-// rasterize_occluded_list.comp's push constants: the frame parameters and the part of its grid
-// (raster.glsl's VKI_PUSH_GROUP_BASE).
-struct CullPush {
-  uint64_t params;
-  uint32_t group_base, group_count;
-};
-
 static_assert(sizeof(glsl::RasterCounters) == glsl::kRasterCountersBytes,
               "counter_slot() in raster.glsl strides kRasterCountersBytes");
 static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
               "shade.comp finds a chunk's RasterParams kRasterParamsBytes apart");
 
-constexpr uint32_t kSmallGroup = 128, kLargeGroup = 256, kShadeGroup = 256, kDecodeGroup = 256;
-// Workgroups striding over the survivor list: enough to fill an H100 (132 SMs, 16 each).
-constexpr uint64_t kSurvivorGroups = 4096;
+constexpr uint32_t kShadeGroup = 256, kDecodeGroup = 256;
 
-// Occlusion culling's hiz blocks (common/hiz.glsl) across an image, and their bytes.
-uint32_t hiz_blocks_x(const FrameRequest& request) {
-  return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
-}
-uint64_t hiz_blocks_down(const FrameRequest& request) {
-  return (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
-}
-uint64_t hiz_bytes(const FrameRequest& request) {
-  return uint64_t{hiz_blocks_x(request)} * hiz_blocks_down(request) * 4 * sizeof(uint32_t);
-}
 // With the survivor list, the marks and their two dilations, 16 bits each in one word a tile
 // (shaders/hiz_dilate.comp).
 constexpr uint64_t kDilatedHizCopies = 2;
@@ -60,22 +45,6 @@ uint64_t survivor_list_bytes(uint64_t chunk) { return 16 + chunk * sizeof(uint32
 // The bins' tallies and cursors of a screen-bin sort (ScreenBins, raster.glsl).
 constexpr uint64_t kScreenBinsBytes = 2 * glsl::kScreenBins * sizeof(uint32_t);
 
-// The key image written by shaders of `stages`, made visible to what reads it next: the shade and
-// decode passes, copies, or the host.
-void keys_written_barrier(VkCommandBuffer cb, VkPipelineStageFlags stages) {
-  vk::barrier(cb, stages, VK_ACCESS_SHADER_WRITE_BIT,
-              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                  VK_PIPELINE_STAGE_HOST_BIT,
-              VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                  VK_ACCESS_HOST_READ_BIT);
-}
-
-// Every bin's segments of at most kSegmentParticles: no more than one per bin plus one per
-// kSegmentParticles particles.
-uint64_t segment_capacity(uint64_t particles) {
-  return (particles + glsl::kSegmentParticles - 1) / glsl::kSegmentParticles + glsl::kScreenBins;
-}
-
 // Screen bins of `across` x `across` over the image.
 void set_screen_bins(glsl::RasterParams& p, const FrameRequest& request, uint32_t across) {
   p.bins_x = p.bins_y = across;
@@ -84,23 +53,6 @@ void set_screen_bins(glsl::RasterParams& p, const FrameRequest& request, uint32_
 }
 
 bool use_deferred_shading(DeferredShading choice) { return choice != DeferredShading::Off; }
-
-// The timestamps of chunk c: kChunkStamps slots from 1 + kChunkStamps * c (slot 0 starts the
-// frame). Only those of the passes a frame runs are written, and only those are read.
-enum ChunkStamp : uint32_t {
-  kBinsStart,
-  kBinsEnd,
-  kMarksStart,  // occlusion culling: the hiz marks of every particle or a sample
-  kCullStart,   // then pass 1, culled behind them (and marking where it lists its survivors)
-  kCullEnd,     // then the survivor list's pass: its binning, if binned, testing and drawing
-  kSurvivorBinsEnd,
-  kSurvivorsEnd,
-  kChunkStamps
-};
-
-uint32_t chunk_stamp(size_t chunk, ChunkStamp stamp) {
-  return static_cast<uint32_t>(1 + kChunkStamps * chunk + stamp);
-}
 
 }  // namespace
 
@@ -280,137 +232,6 @@ uint32_t ComputeRasterizer::large_tile_capacity(const FrameRequest& request) con
   if (options_.large_tile_capacity) return options_.large_tile_capacity;
   const uint64_t pixels = uint64_t{request.width} * request.height;
   return static_cast<uint32_t>(std::max<uint64_t>(16384, pixels / 256));
-}
-
-// The counting sort of shaders/common/screen_bins.glsl (tally, scan, scatter) in `groups`
-// workgroups: bin_groups of the particles, most_bin_groups of the survivor list's capacity.
-void ComputeRasterizer::record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t groups,
-                                           const vk::ComputePipeline& count,
-                                           const vk::ComputePipeline& scatter) {
-  const vk::Grid grid = vk::grid_for(groups, context_.info().max_compute_work_group_count[0]);
-  count.dispatch(cb, &params, grid.x, grid.y);
-  vk::compute_to_compute_barrier(cb);
-  bin_scan_pass_.dispatch(cb, &params, 1);
-  vk::compute_to_compute_barrier(cb);
-  scatter.dispatch(cb, &params, grid.x, grid.y);
-  vk::compute_to_compute_barrier(cb);
-}
-
-// One command buffer for all chunks: each reads its own RasterParams slot and starts with
-// empty large-pass lists and bins; the keys and counters accumulate over the chunks.
-void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& request,
-                                      const PassChoice& passes, vk::Timestamps& timestamps) {
-  const auto [binned, tiles, occlusion, survivors_binned, pixels_batched] = passes;
-  VkPipelineStageFlags raster_stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-  if (graphics_pass_) raster_stages = GraphicsSpherePass::kShaderStages;
-  // Only this image's keys: the buffer keeps the size of the largest image rendered so far.
-  const VkDeviceSize key_bytes = uint64_t{request.width} * request.height * sizeof(uint64_t);
-  vkCmdFillBuffer(cb, keys_.handle(), 0, key_bytes, 0xffffffffu);
-  vkCmdFillBuffer(cb, counters_.handle(), 0, VK_WHOLE_SIZE, 0);
-  // The hiz marks hold over the whole frame, since keys only decrease: each chunk's cull behind
-  // those of the chunks before and its own.
-  if (occlusion) vkCmdFillBuffer(cb, hiz_.handle(), 0, hiz_bytes(request), 0xffffffffu);
-  for (size_t c = 0; c < chunks_.size(); ++c) {
-    if (c > 0)
-      vk::barrier(cb, raster_stages, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-    vkCmdFillBuffer(cb, large_list_.handle(), 0, sizeof(uint32_t), 0);
-    vkCmdFillBuffer(cb, large_tiles_.handle(), 0, sizeof(uint32_t), 0);
-    if (binned) vkCmdFillBuffer(cb, bins_.handle(), 0, VK_WHOLE_SIZE, 0);
-    if (occlusion && survivors_pass_) vkCmdFillBuffer(cb, survivors_.handle(), 0, 4, 0);
-    if (survivors_binned) vkCmdFillBuffer(cb, survivor_bins_.handle(), 0, VK_WHOLE_SIZE, 0);
-    vk::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, raster_stages,
-                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    const uint64_t count = chunks_[c].count;
-    uint64_t params = params_.address() + c * sizeof(glsl::RasterParams);
-    if (graphics_pass_) {
-      graphics_pass_->record(cb, params, request.width, request.height, count);
-      continue;
-    }
-    if (binned) {
-      timestamps.write(cb, chunk_stamp(c, kBinsStart));
-      record_screen_bins(cb, params, bin_groups(count), bin_count_pass_, bin_scatter_pass_);
-      timestamps.write(cb, chunk_stamp(c, kBinsEnd));
-    }
-    if (tiles) {
-      vk::Grid grid =
-          vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
-      pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
-    } else {
-      record_small_pass(cb, params, c, passes, timestamps);
-    }
-    vk::compute_to_compute_barrier(cb);
-    large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
-  }
-  keys_written_barrier(cb, raster_stages);
-}
-
-// Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
-// them (rasterize_occluded_list.comp, cull_batches_ particles a thread, then its survivors,
-// binned or not, from a second slot; or rasterize_occluded.comp).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                                          const PassChoice& passes, vk::Timestamps& timestamps) {
-  const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
-  const uint64_t count = chunks_[chunk].count;
-  const bool occlusion = passes.culled;
-  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
-  if (occlusion) {
-    timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
-    if (chunk == 0 && marks_history_) {  // once a frame: the marks hold over every chunk
-      const vk::Grid tiles = vk::grid_for((hiz_tiles_ + kSmallGroup - 1) / kSmallGroup, max_groups);
-      history_pass_->dispatch(cb, &params, tiles.x, tiles.y);
-      vk::compute_to_compute_barrier(cb);
-    }
-    const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
-    const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
-    const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
-    occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
-    vk::compute_to_compute_barrier(cb);
-    const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
-      if (!dilate_pass_) return;
-      const vk::Grid dilated = vk::grid_for(dilate_groups_, max_groups);
-      dilate_pass_->dispatch(cb, &params, dilated.x, dilated.y);
-      vk::compute_to_compute_barrier(cb);
-    };
-    dilate();
-    timestamps.write(cb, chunk_stamp(chunk, kCullStart));
-    // As many workgroups as the list pass's streams hold, of cull_batches_ particles a thread
-    // (rasterize_occluded_list.comp; one stream and one batch where it has none), in
-    // cull_parts_ parts of consecutive workgroups: each part the next stretch of every stream.
-    const uint64_t runs = (groups + cull_batches_ - 1) / cull_batches_;
-    const uint64_t streamed = (runs + cull_streams_ - 1) / cull_streams_ * cull_streams_;
-    const vk::ComputePipeline& cull = pass1(*occluded_pass_, passes);
-    for (uint64_t part = 0, done = 0; part < cull_parts_; ++part) {
-      const uint64_t end = streamed * (part + 1) / cull_parts_;
-      if (part > 0) {
-        vk::compute_to_compute_barrier(cb);
-        dilate();
-      }
-      const CullPush push{params, static_cast<uint32_t>(done), static_cast<uint32_t>(end - done)};
-      const vk::Grid grid = vk::grid_for(end - done, max_groups);
-      cull.dispatch(cb, &push, grid.x, grid.y);
-      done = end;
-    }
-    timestamps.write(cb, chunk_stamp(chunk, kCullEnd));
-  } else {
-    const vk::Grid grid = vk::grid_for(groups, max_groups);
-    pass1(small_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
-  }
-  if (occlusion && survivors_pass_) {
-    vk::compute_to_compute_barrier(cb);
-    const uint64_t survivor_params = params + chunks_.size() * sizeof(glsl::RasterParams);
-    const uint64_t capacity = largest_chunk_;
-    if (passes.survivors_binned) {
-      record_screen_bins(cb, survivor_params, most_bin_groups(capacity), *survivor_count_pass_,
-                         *survivor_scatter_pass_);
-      timestamps.write(cb, chunk_stamp(chunk, kSurvivorBinsEnd));
-    }
-    const uint64_t groups = (capacity + kSmallGroup - 1) / kSmallGroup;
-    pass1(*survivors_pass_, passes)
-        .dispatch(cb, &survivor_params,
-                  static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
-    timestamps.write(cb, chunk_stamp(chunk, kSurvivorsEnd));
-  }
 }
 
 void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload, Frame& frame) {
