@@ -290,7 +290,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     vk::reserve(context_, hiz_, hiz_buffer_bytes(request), vk::MemoryIntent::DeviceLocal);
     dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
-    if (history_pass_ && deferred) {
+    if (history_pass_) {  // read by every culled frame, written by the shading of colour frames
       hiz_tiles_ = uint64_t{p.hiz_blocks_x} * hiz_blocks_down(request) * 4;
       vk::reserve(context_, history_, hiz_tiles_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
       p.history = history_.address();
@@ -366,7 +366,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     }
     timestamps.write(cb, last);
   });
-  if (p.history) {
+  if (p.history && deferred) {
     history_width_ = request.width;
     history_height_ = request.height;
   }

@@ -60,7 +60,7 @@ struct Frame {
   bool deferred_shading = false;  // colour keys were shaded once per pixel (shade.comp)
   bool occlusion_culled = false;  // pass 1 dropped spheres behind every particle's hiz marks
   bool survivors_binned = false;  // and drew its survivor list sorted into screen bins
-  bool occluder_history = false;  // and marked the frame before's front first (RasterOptions)
+  bool occluder_history = false;  // and marked a frame before's front first (RasterOptions)
   bool pixels_batched = false;    // pass 1 read kBatchedPixels keys ahead (RasterOptions)
 };
 

@@ -76,9 +76,10 @@ struct RasterOptions {
   bool early_depth_test = true;
   OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
   OcclusionSurvivors occlusion_survivors = OcclusionSurvivors::Auto;
-  // Culled, deferred-shaded frames first mark the spheres now at the particles the frame before
-  // showed (one a hiz tile, shaders/occluder_history.comp), before the first marks' sample: in a
-  // simulation's frames, or a repeated one, nearly the front the frame will show. The image and
+  // Culled frames (colour and ID alike) first mark the spheres now at the particles the last
+  // deferred-shaded frame showed (one a hiz tile, shaders/occluder_history.comp), before the
+  // first marks' sample: in a simulation's frames, or a repeated one, nearly the front the frame
+  // will show. The image and
   // counts are the same either way; only what is culled early changes. Off until a GPU measures
   // it (docs/performance.md).
   bool occluder_history = false;

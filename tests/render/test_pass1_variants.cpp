@@ -376,8 +376,8 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
 
 // The marks of the frame before (RasterOptions::occluder_history) change only what is culled
 // early: frames of moved particles, of fewer, and of another size draw and count what a
-// rasterizer without them draws, in one chunk and in several; a size the last frame did not
-// have takes none.
+// rasterizer without them draws, in one chunk and in several. A colour frame of a size the last
+// one did not have takes none; an ID image takes what its own colour frame showed.
 TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
   Particles moved = p, fewer = p;
@@ -385,8 +385,10 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   fewer.spheres.resize(p.size() / 3);
   if (!fewer.scalar.empty()) fewer.scalar.resize(fewer.spheres.size());
   if (!fewer.global_index.empty()) fewer.global_index.resize(fewer.spheres.size());
-  FrameRequest smaller = r;
+  FrameRequest colour = r, smaller = r;
+  colour.want_ids = false;
   smaller.width = 97;
+  smaller.want_ids = false;
   for (uint64_t chunk : {uint64_t{0}, uint64_t{3000}}) {
     SCOPED_TRACE(testing::Message() << "chunk particles " << chunk);
     RasterOptions plain = {.occlusion_culling = OcclusionCulling::On,
@@ -395,7 +397,7 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
     RasterOptions history = plain;
     history.occluder_history = true;
     ComputeRasterizer with(context(), history), without(context(), plain);
-    EXPECT_FALSE(with.render(p, r).occluder_history);  // no frame before
+    EXPECT_FALSE(with.render(p, colour).occluder_history);  // no frame before
     for (const Particles* next : {&moved, &fewer, &p}) {
       const Frame a = with.render(*next, r), b = without.render(*next, r);
       EXPECT_TRUE(a.occluder_history);
@@ -405,7 +407,12 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
     const Frame other = with.render(p, smaller);
     EXPECT_FALSE(other.occluder_history);
     expect_same_frame(other, without.render(p, smaller));
-    EXPECT_FALSE(with.render(p, r).occluder_history);  // the last frame's size was another
+    // After a frame of another size only the ID image, after its own colour frame, has one.
+    const Frame ids = with.render(moved, r);
+    EXPECT_TRUE(ids.occluder_history);
+    expect_same_frame(ids, without.render(moved, r));
+    with.render(p, smaller);
+    EXPECT_FALSE(with.render(p, colour).occluder_history);
   }
 }
 
