@@ -9,6 +9,7 @@
 //                [--cull-batches N] [--occluder-history on|off] [--move F]
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "shaders/spirv.hpp"
+#include "util/error.hpp"
 #include "util/exit_status.hpp"
 #include "util/parse.hpp"
 
@@ -157,10 +159,11 @@ int main(int argc, char** argv) {
   app.add_option("--move", move,
                  "Before each frame every particle moves by up to F of its radius along each axis "
                  "(a simulation's step; 0: the same scene every frame)")
-      ->check(CLI::Range(0.0, 1.0e6))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return vki::run_reporting_errors("bench_render", [&] {
+    VKI_REQUIRE(std::isfinite(move) && move >= 0, vki::UsageError,
+                "--move: expected a finite fraction of a radius >= 0, got " << move);
     vki::Particles particles = vki::load_particles(spec);
     if (order == "morton") vki::sort_morton(particles);
     vki::Extent extent = vki::parse_extent(size, "--size");

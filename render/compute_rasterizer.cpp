@@ -291,8 +291,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
     if (history_pass_) {  // read by every culled frame, written by the shading of colour frames
-      hiz_tiles_ = uint64_t{p.hiz_blocks_x} * hiz_blocks_down(request) * 4;
-      vk::reserve(context_, history_, hiz_tiles_ * sizeof(uint32_t), vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, history_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
       p.history = history_.address();
     }
     if (survivors_pass_) {
@@ -348,9 +347,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   // between them), `last` ends the deferred shading after them.
   const uint32_t rastered = chunk_stamp(chunks_.size(), kBinsStart), last = rastered + 1;
   vk::Timestamps timestamps(context_, last + 1);
-  marks_history_ =
-      p.history && history_width_ == request.width && history_height_ == request.height;
-  frame.occluder_history = frame.occluder_history || marks_history_;
+  frame.occluder_history = frame.occluder_history || (p.history && marks_history(request));
   context_.submit_and_wait([&](VkCommandBuffer cb) {
     timestamps.reset(cb);
     timestamps.write(cb, 0);

@@ -102,8 +102,13 @@ class ComputeRasterizer {
     bool pixels_batched = false;
   };
   PassChoice choose_passes(const FrameRequest& request) const;
-  void record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                         const PassChoice& passes, vk::Timestamps& timestamps);
+  void record_small_pass(VkCommandBuffer cb, const FrameRequest& request, uint64_t params,
+                         size_t chunk, const PassChoice& passes, vk::Timestamps& timestamps);
+  // Whether a culled frame of this size first marks history_ (the last colour frame's was of
+  // its size).
+  bool marks_history(const FrameRequest& request) const {
+    return history_pass_ && history_width_ == request.width && history_height_ == request.height;
+  }
   void record_raster(VkCommandBuffer cb, const FrameRequest& request, const PassChoice& passes,
                      vk::Timestamps& timestamps);
   void record_screen_bins(VkCommandBuffer cb, uint64_t params, uint64_t groups,
@@ -139,8 +144,6 @@ class ComputeRasterizer {
   // history_ (0 x 0: none), whose marks this frame makes first where its size is the same.
   const vk::ComputePipeline* history_pass_ = nullptr;
   uint32_t history_width_ = 0, history_height_ = 0;
-  uint64_t hiz_tiles_ = 0;  // this frame's, with the tiles of its hiz blocks past the image
-  bool marks_history_ = false;
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only

@@ -25,15 +25,19 @@ struct CullPush {
   uint32_t group_base, group_count;
 };
 
-// Occlusion culling's hiz blocks (common/hiz.glsl) across an image, and their bytes.
+// Occlusion culling's hiz blocks (common/hiz.glsl) across and down an image.
 inline uint32_t hiz_blocks_x(const FrameRequest& request) {
   return (request.width + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
 }
 inline uint64_t hiz_blocks_down(const FrameRequest& request) {
   return (request.height + glsl::kHizBlockSide - 1) / glsl::kHizBlockSide;
 }
+// Its tiles, a word each (those of its blocks past the image too), and their bytes.
+inline uint64_t hiz_tiles(const FrameRequest& request) {
+  return uint64_t{hiz_blocks_x(request)} * hiz_blocks_down(request) * 4;
+}
 inline uint64_t hiz_bytes(const FrameRequest& request) {
-  return uint64_t{hiz_blocks_x(request)} * hiz_blocks_down(request) * 4 * sizeof(uint32_t);
+  return hiz_tiles(request) * sizeof(uint32_t);
 }
 
 // The key image written by shaders of `stages`, made visible to what reads it next: the shade and

@@ -72,7 +72,7 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
           vk::grid_for(segment_capacity(count), context_.info().max_compute_work_group_count[0]);
       pass1(*tile_pass_, passes).dispatch(cb, &params, grid.x, grid.y);
     } else {
-      record_small_pass(cb, params, c, passes, timestamps);
+      record_small_pass(cb, request, params, c, passes, timestamps);
     }
     vk::compute_to_compute_barrier(cb);
     large_pass_.dispatch(cb, &params, count ? options_.large_groups : 0);
@@ -83,16 +83,18 @@ void ComputeRasterizer::record_raster(VkCommandBuffer cb, const FrameRequest& re
 // Pass 1 one thread per particle; with occlusion culling, culled behind the hiz marks and marking
 // them (rasterize_occluded_list.comp, cull_batches_ particles a thread, then its survivors,
 // binned or not, from a second slot; or rasterize_occluded.comp).
-void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, uint64_t params, size_t chunk,
-                                          const PassChoice& passes, vk::Timestamps& timestamps) {
+void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest& request,
+                                          uint64_t params, size_t chunk, const PassChoice& passes,
+                                          vk::Timestamps& timestamps) {
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
   const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
-    if (chunk == 0 && marks_history_) {  // once a frame: the marks hold over every chunk
-      const vk::Grid tiles = vk::grid_for((hiz_tiles_ + kSmallGroup - 1) / kSmallGroup, max_groups);
+    if (chunk == 0 && marks_history(request)) {  // once a frame: the marks hold over every chunk
+      const uint64_t tile_groups = (hiz_tiles(request) + kSmallGroup - 1) / kSmallGroup;
+      const vk::Grid tiles = vk::grid_for(tile_groups, max_groups);
       history_pass_->dispatch(cb, &params, tiles.x, tiles.y);
       vk::compute_to_compute_barrier(cb);
     }

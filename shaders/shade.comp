@@ -8,7 +8,7 @@
 
 layout(local_size_x = 256) in;
 
-#include "common/raster.glsl"
+#include "common/hiz.glsl"
 
 void main() {
   RasterParams p = pc.params;
@@ -22,7 +22,7 @@ void main() {
   // sphere occluder_history.comp marks first in the next frame.
   uvec2 tile = uvec2(i, j) / kHizTileSide;
   if (p.history != 0ul && all(equal(uvec2(i, j), tile * kHizTileSide)))
-    History(p.history).v[tile.y * p.hiz_blocks_x * 2u + tile.x] =
+    History(p.history).v[tile.y * hiz_tiles().x + tile.x] =
         key == 0xfffffffffffffffful ? ~0u : uint(key);
   if (key == 0xfffffffffffffffful) return;
   uint particle = uint(key);
