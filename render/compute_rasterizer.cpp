@@ -33,11 +33,6 @@ constexpr uint32_t kShadeGroup = 256, kDecodeGroup = 256;
 // With the survivor list, the marks and their two dilations, 16 bits each in one word a tile
 // (shaders/hiz_dilate.comp).
 constexpr uint64_t kDilatedHizCopies = 2;
-// hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
-uint64_t dilate_groups(const FrameRequest& request) {
-  const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2, down = hiz_blocks_down(request) * 2;
-  return (across + 15) / 16 * ((down + 7) / 8);
-}
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
 uint64_t survivor_list_bytes(uint64_t chunk) { return 16 + chunk * sizeof(uint32_t); }
@@ -288,7 +283,6 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
   if (occlusion) {
     p.hiz_blocks_x = hiz_blocks_x(request);
     vk::reserve(context_, hiz_, hiz_buffer_bytes(request), vk::MemoryIntent::DeviceLocal);
-    dilate_groups_ = dilate_groups(request);
     p.hiz = hiz_.address();
     if (history_pass_) {  // read by every culled frame, written by the shading of colour frames
       vk::reserve(context_, history_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);

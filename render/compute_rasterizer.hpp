@@ -139,7 +139,6 @@ class ComputeRasterizer {
   uint32_t cull_parts_ = 1;         // occluded_pass_'s (rasterize_occluded_list.comp)
   const vk::ComputePipeline* survivors_pass_ = nullptr;  // and lists the spheres it keeps
   const vk::ComputePipeline* dilate_pass_ = nullptr;     // and dilates the first marks for it
-  uint64_t dilate_groups_ = 0;                           // dilate_pass_'s, for this frame's size
   // RasterOptions::occluder_history: its pass, and the frame size whose shading last wrote
   // history_ (0 x 0: none), whose marks this frame makes first where its size is the same.
   const vk::ComputePipeline* history_pass_ = nullptr;

@@ -105,7 +105,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
     vk::compute_to_compute_barrier(cb);
     const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
       if (!dilate_pass_) return;
-      const vk::Grid dilated = vk::grid_for(dilate_groups_, max_groups);
+      const vk::Grid dilated = vk::grid_for(dilate_groups(request), max_groups);
       dilate_pass_->dispatch(cb, &params, dilated.x, dilated.y);
       vk::compute_to_compute_barrier(cb);
     };
