@@ -6,7 +6,7 @@
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
 //                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
-//                [--cull-batches N] [--occluder-history on|off] [--move F]
+//                [--cull-batches N] [--occluder-history auto|on|off] [--move F]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -18,8 +18,10 @@
 #include "io/spatial_order.hpp"
 #include "render/compute_rasterizer.hpp"
 #include "shaders/spirv.hpp"
+#include "util/clock.hpp"
 #include "util/error.hpp"
 #include "util/exit_status.hpp"
+#include "util/parallel.hpp"
 #include "util/parse.hpp"
 
 namespace {
@@ -47,20 +49,24 @@ nlohmann::json pipelines_json(const vki::vk::Context& context) {
 
 // A simulation's step, for frames that follow each other (--move): each coordinate of each
 // particle moved by up to `fraction` of its radius, the same on every machine (a hash of the
-// particle, the step and the axis; no generator's sequence).
+// particle, the step and the axis; no generator's sequence). On every core: on one, 10^8
+// particles take seconds, in which a GPU lowers its clocks and the next frame runs slow (an
+// H100's resolve, which no particle touches, took 1.5x as long after it).
 void move_particles(vki::Particles& particles, double fraction, uint64_t step) {
-  for (size_t i = 0; i < particles.size(); ++i) {
-    vki::Sphere& s = particles.spheres[i];
-    double* axes[3] = {&s.x, &s.y, &s.z};
-    for (uint64_t axis = 0; axis < 3; ++axis) {
-      uint64_t h = (uint64_t{i} * 3 + axis) ^ (step * 0x9e3779b97f4a7c15ull);
-      h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;  // splitmix64's finalizer
-      h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-      h ^= h >> 31;
-      const double unit = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
-      *axes[axis] += (2.0 * unit - 1.0) * fraction * s.radius;
+  vki::parallel_for(particles.size(), [&](uint64_t begin, uint64_t end) {
+    for (uint64_t i = begin; i < end; ++i) {
+      vki::Sphere& s = particles.spheres[i];
+      double* axes[3] = {&s.x, &s.y, &s.z};
+      for (uint64_t axis = 0; axis < 3; ++axis) {
+        uint64_t h = (i * 3 + axis) ^ (step * 0x9e3779b97f4a7c15ull);
+        h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;  // splitmix64's finalizer
+        h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+        h ^= h >> 31;
+        const double unit = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
+        *axes[axis] += (2.0 * unit - 1.0) * fraction * s.radius;
+      }
     }
-  }
+  });
 }
 
 }  // namespace
@@ -74,7 +80,7 @@ int main(int argc, char** argv) {
   uint32_t marked_runs_every = 0, cull_streams = 0, cull_batches = 0, cull_parts = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
-  std::string occluder_history = "off";
+  std::string occluder_history = "auto";
   std::string survivors = "auto", pixel_batch = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
@@ -109,9 +115,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--occluder-history", occluder_history,
-                 "on | off (culled frames mark the frame before's front first; every timed frame "
-                 "follows one of the same scene, the best case)")
-      ->check(CLI::IsMember({"on", "off"}))
+                 "auto | on | off (culled frames mark the frame before's front first; auto: where "
+                 "the survivors are listed; every timed frame follows one of the same scene, the "
+                 "best case, unless --move)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--occlusion-culling", occlusion,
                  "auto | on | off (draw a sample, then skip spheres behind its keys)")
@@ -190,19 +197,21 @@ int main(int argc, char** argv) {
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
-    options.occluder_history = occluder_history == "on";
+    options.occluder_history = vki::parse_occluder_history(occluder_history);
     options.occlusion_culling = vki::parse_occlusion_culling(occlusion);
     options.occlusion_survivors = vki::parse_occlusion_survivors(survivors);
     options.pixel_batch = vki::parse_pixel_batch(pixel_batch);
     vki::ComputeRasterizer rasterizer(context, options);
     rasterizer.render(particles, request);  // warm-up: pipelines, allocations
-    std::vector<double> upload, render, binning, shading, resolve, readback, total;
+    std::vector<double> moving, upload, render, binning, shading, resolve, readback, total;
     std::vector<double> occluders, occlusion_cull, occlusion_survivors, survivor_binning;
     vki::FrameCounts counts;
     bool binned = false, tiles = false, deferred = false, occluding = false,
          survivors_binned = false, pixels_batched = false, history = false;
     for (int i = 0; i < repeat; ++i) {
+      const vki::Clock::time_point moved = vki::Clock::now();
       if (move > 0) move_particles(particles, move, static_cast<uint64_t>(i));
+      moving.push_back(vki::ms_since(moved));
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
       render.push_back(f.timings.render_ms.value_or(0));
@@ -255,7 +264,8 @@ int main(int argc, char** argv) {
         {"large_footprint", counts.large},
         {"splats", counts.splats},
         {"median_ms",
-         {{"upload", median(upload)},
+         {{"move", median(moving)},  // on the host, before the frame (--move)
+          {"upload", median(upload)},
           {"render", median(render)},
           {"binning", median(binning)},
           {"shading", median(shading)},

@@ -12,7 +12,7 @@
 #   bench/occlusion_sweep.sh [BUILD_DIR]   (default: build; env: PARTICLES=random:100000000
 #                                           SIZE=4096x4096 REPEAT=5 DEVICE=gpu SURVIVORS=auto
 #                                           ORDERS="input morton" STREAMS="0" EVERY="1 2 3 4 8"
-#                                           PARTS="0" HISTORY="off" MOVE=0)
+#                                           PARTS="0" HISTORY="auto" MOVE=0)
 set -euo pipefail
 BUILD=${1:-build}
 BIN=$BUILD/bench/bench_render
@@ -25,7 +25,7 @@ read -ra ORDERS <<< "${ORDERS:-input morton}"
 read -ra STREAMS <<< "${STREAMS:-0}"
 read -ra EVERY <<< "${EVERY:-1 2 3 4 8}"
 read -ra PARTS <<< "${PARTS:-0}"
-read -ra HISTORY <<< "${HISTORY:-off}"
+read -ra HISTORY <<< "${HISTORY:-auto}"
 MOVE=${MOVE:-0}
 [[ -x $BIN ]] || { echo "occlusion_sweep: no $BIN (build bench_render first)" >&2; exit 2; }
 

@@ -104,7 +104,8 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
                                  true)
              : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
-    if (options.occluder_history)
+    const OccluderHistory history = options.occluder_history;
+    if (history == OccluderHistory::On || (history == OccluderHistory::Auto && list))
       history_pass_ = &context.pipeline(shaders::occluder_history(), sizeof(uint64_t));
     if (list) {
       survivors_pass_ =

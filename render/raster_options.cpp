@@ -43,6 +43,10 @@ OcclusionSurvivors parse_occlusion_survivors(const std::string& text) {
                    "'");
 }
 
+OccluderHistory parse_occluder_history(const std::string& text) {
+  return parse_auto_on_off<OccluderHistory>(text, "--occluder-history");
+}
+
 PixelBatch parse_pixel_batch(const std::string& text) {
   return parse_auto_on_off<PixelBatch>(text, "--pixel-batch");
 }

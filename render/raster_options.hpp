@@ -59,6 +59,17 @@ PixelBatch parse_pixel_batch(const std::string& text);  // `--pixel-batch auto|o
 constexpr uint32_t kBatchedPixels = 4;
 // `--occlusion-survivors auto|workgroup|list|binned`
 OcclusionSurvivors parse_occlusion_survivors(const std::string& text);
+// Whether culled frames (colour and ID alike) first mark the spheres now at the particles the
+// last deferred-shaded frame of their size showed (one a hiz tile, shaders/occluder_history.comp),
+// before the first marks' sample: in a simulation's frames, or a repeated one, nearly the front
+// the frame will show. The image is the same either way, and so are a one-chunk frame's counts;
+// only what is culled early changes (and in several chunks, what each is tested against). Auto:
+// where the survivors are listed (GPUs), 0.97x in random order and 0.94x in Morton order at 100M
+// @4096² with the particles moved a quarter radius a frame (H200); not where they are gathered
+// per workgroup (CPU devices), whose list is already near what is visible (1.01-1.03x on
+// lavapipe): docs/performance.md.
+enum class OccluderHistory { Auto, On, Off };
+OccluderHistory parse_occluder_history(const std::string& text);  // `--occluder-history`
 
 struct RasterOptions {
   Renderer renderer = Renderer::Compute;
@@ -76,13 +87,7 @@ struct RasterOptions {
   bool early_depth_test = true;
   OcclusionCulling occlusion_culling = OcclusionCulling::Auto;
   OcclusionSurvivors occlusion_survivors = OcclusionSurvivors::Auto;
-  // Culled frames (colour and ID alike) first mark the spheres now at the particles the last
-  // deferred-shaded frame showed (one a hiz tile, shaders/occluder_history.comp), before the
-  // first marks' sample: in a simulation's frames, or a repeated one, nearly the front the frame
-  // will show. The image and
-  // counts are the same either way; only what is culled early changes. Off until a GPU measures
-  // it (docs/performance.md).
-  bool occluder_history = false;
+  OccluderHistory occluder_history = OccluderHistory::Auto;
   PixelBatch pixel_batch = PixelBatch::Auto;
   uint32_t screen_bins_x = 32;       // bins across and down the image, 1..kMaxScreenBinsX
   uint32_t large_threshold = 1024;   // pixels in a footprint's box before the large pass takes it

@@ -375,9 +375,12 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
 }
 
 // The marks of the frame before (RasterOptions::occluder_history) change only what is culled
-// early: frames of moved particles, of fewer, and of another size draw and count what a
-// rasterizer without them draws, in one chunk and in several. A colour frame of a size the last
-// one did not have takes none; an ID image takes what its own colour frame showed.
+// early: frames of moved particles, of fewer, and of another size draw what a rasterizer
+// without them draws, in one chunk and in several. In one chunk they count the same too (every
+// sphere has marked before the survivors are tested again); in several, each chunk is tested
+// against its own and the earlier chunks' marks, and the history marks spheres of later chunks
+// as well, so it can only find more hidden (as a GPU's rows do). A colour frame of a size the
+// last one did not have takes none; an ID image takes what its own colour frame showed.
 TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
   Particles moved = p, fewer = p;
@@ -393,16 +396,22 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
     SCOPED_TRACE(testing::Message() << "chunk particles " << chunk);
     RasterOptions plain = {.occlusion_culling = OcclusionCulling::On,
                            .occlusion_survivors = OcclusionSurvivors::List,
+                           .occluder_history = OccluderHistory::Off,
                            .chunk_particles = chunk};
     RasterOptions history = plain;
-    history.occluder_history = true;
+    history.occluder_history = OccluderHistory::On;
     ComputeRasterizer with(context(), history), without(context(), plain);
     EXPECT_FALSE(with.render(p, colour).occluder_history);  // no frame before
     for (const Particles* next : {&moved, &fewer, &p}) {
       const Frame a = with.render(*next, r), b = without.render(*next, r);
       EXPECT_TRUE(a.occluder_history);
       expect_same_frame(a, b);
-      EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+      EXPECT_EQ(a.counts.culled, b.counts.culled);
+      if (chunk == 0) {
+        EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+      } else {
+        EXPECT_GE(a.counts.occluded, b.counts.occluded);
+      }
     }
     const Frame other = with.render(p, smaller);
     EXPECT_FALSE(other.occluder_history);
@@ -414,6 +423,27 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
     with.render(p, smaller);
     EXPECT_FALSE(with.render(p, colour).occluder_history);
   }
+}
+
+// Auto takes the history where the survivors are listed (GPUs with full subgroups), not where
+// they are gathered per workgroup (CPU devices); On and Off hold on either path.
+TEST_F(ComputeRasterizerTest, OccluderHistoryAutoFollowsTheList) {
+  auto [name, p, r] = variant_scene(2.5);
+  r.want_ids = false;
+  const bool listed = survivors_listed(OcclusionSurvivors::Auto, context().info());
+  ComputeRasterizer automatic(context(), {.occlusion_culling = OcclusionCulling::On});
+  automatic.render(p, r);
+  EXPECT_EQ(automatic.render(p, r).occluder_history, listed);
+  ComputeRasterizer asked(context(), {.occlusion_culling = OcclusionCulling::On,
+                                      .occlusion_survivors = OcclusionSurvivors::Workgroup,
+                                      .occluder_history = OccluderHistory::On});
+  asked.render(p, r);
+  EXPECT_TRUE(asked.render(p, r).occluder_history);
+  ComputeRasterizer off(context(), {.occlusion_culling = OcclusionCulling::On,
+                                    .occluder_history = OccluderHistory::Off});
+  off.render(p, r);
+  EXPECT_FALSE(off.render(p, r).occluder_history);
+  EXPECT_THROW(parse_occluder_history("sometimes"), UsageError);
 }
 
 }  // namespace
