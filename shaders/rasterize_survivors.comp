@@ -21,7 +21,8 @@ void main() {
   uint listed = Survivors(p.survivors).count;
   uint hidden = 0u;
   for (uint slot = thread; slot < listed; slot += lanes) {
-    Footprint f = load_survivor(p.order != 0ul ? Order(p.order).v[slot] : slot);
+    Footprint f =
+        p.order != 0ul ? survivor_footprint(Order(p.order).v[slot]) : load_survivor(slot);
     if (occluded(f.c, f.radius, f.box)) {
       ++hidden;
     } else {

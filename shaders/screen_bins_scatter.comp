@@ -1,6 +1,8 @@
 #version 460
 // Screen-binned order, step 3: each workgroup reserves a range of every bin it holds items of,
-// then writes their indices there (common/screen_bins.glsl).
+// then writes their indices there (common/screen_bins.glsl): the particles', also for the survivor
+// list, whose slots it reads in order here so that rasterize_survivors.comp need not read them
+// in bin order, one dependent load a footprint fewer.
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/screen_bins.glsl"
@@ -14,6 +16,9 @@ void main() {
     if (local_count[b] != 0u) local_count[b] = atomicAdd(totals.cursor[b], local_count[b]);
   barrier();
   Order order = Order(pc.params.order);
-  for (uint offset = gl_LocalInvocationID.x; offset < count; offset += 256u)
-    order.v[atomicAdd(local_count[item_bin(first + offset, true)], 1u)] = first + offset;
+  for (uint offset = gl_LocalInvocationID.x; offset < count; offset += 256u) {
+    uint item = first + offset;
+    uint index = kBinSurvivors ? Survivors(pc.params.survivors).index[item] : item;
+    order.v[atomicAdd(local_count[item_bin(item, true)], 1u)] = index;
+  }
 }

@@ -12,8 +12,8 @@
 //
 // The same passes also sort occlusion culling's survivor list (kBinSurvivors): its spheres
 // are binned by the bins stored in BinOf as they were listed (store_survivor), and the order
-// they write holds list slots, which
-// rasterize_survivors.comp then draws bin by bin.
+// they write holds the listed spheres' indices, which rasterize_survivors.comp then draws bin
+// by bin.
 #ifndef VKI_SCREEN_BINS_GLSL
 #define VKI_SCREEN_BINS_GLSL
 

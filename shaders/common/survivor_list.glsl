@@ -37,15 +37,19 @@ void store_survivor(uint slot, uint index, vec3 c) {
   Survivors(p.survivors).index[slot] = index;
 }
 
-// The footprint listed at `slot`, projected again as pass 1 did (the same maths, so the same box).
-Footprint load_survivor(uint slot) {
-  RasterParams p = pc.params;
-  uint index = Survivors(p.survivors).index[slot];
-  vec4 sphere = Spheres(p.spheres).s[index];
+// The footprint of listed sphere `index`, projected again as pass 1 did (the same maths, so the
+// same box).
+Footprint survivor_footprint(uint index) {
+  vec4 sphere = Spheres(pc.params.spheres).s[index];
   vec3 c;
   ivec4 box;
   sphere_footprint(sphere, c, box);
   return Footprint(index, sphere.w, c, box, false);
+}
+
+// The footprint listed at `slot`.
+Footprint load_survivor(uint slot) {
+  return survivor_footprint(Survivors(pc.params.survivors).index[slot]);
 }
 
 #endif
