@@ -181,13 +181,14 @@ const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& p
   return context_.pipeline(pass.spirv(), pass.push_constant_bytes(), std::move(batched));
 }
 
-// Occlusion culling's own buffers where it may run (hiz tiles, the survivor list), for the
-// memory check of an upload of chunks of `chunk` particles.
+// Occlusion culling's own buffers where it may run (hiz tiles, the occluder history, the
+// survivor list), for the memory check of an upload of chunks of `chunk` particles.
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
+  const uint64_t history = history_pass_ ? hiz_bytes(request) : 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
-  return hiz_buffer_bytes(request) + list + order;
+  return hiz_buffer_bytes(request) + history + list + order;
 }
 
 uint64_t ComputeRasterizer::hiz_buffer_bytes(const FrameRequest& request) const {
