@@ -209,9 +209,9 @@ int main(int argc, char** argv) {
     bool binned = false, tiles = false, deferred = false, occluding = false,
          survivors_binned = false, pixels_batched = false, history = false;
     for (int i = 0; i < repeat; ++i) {
-      const vki::Clock::time_point moved = vki::Clock::now();
+      const vki::Clock::time_point move_start = vki::Clock::now();
       if (move > 0) move_particles(particles, move, static_cast<uint64_t>(i));
-      moving.push_back(vki::ms_since(moved));
+      moving.push_back(vki::ms_since(move_start));
       vki::Frame f = rasterizer.render(particles, request);
       upload.push_back(f.timings.upload_ms);
       render.push_back(f.timings.render_ms.value_or(0));
