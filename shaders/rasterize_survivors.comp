@@ -21,8 +21,7 @@ void main() {
   uint listed = Survivors(p.survivors).count;
   uint hidden = 0u;
   for (uint slot = thread; slot < listed; slot += lanes) {
-    Footprint f =
-        p.order != 0ul ? survivor_footprint(Order(p.order).v[slot]) : load_survivor(slot);
+    Footprint f = p.order != 0ul ? survivor_footprint(Order(p.order).v[slot]) : load_survivor(slot);
     if (occluded(f.c, f.radius, f.box)) {
       ++hidden;
     } else {
