@@ -6,6 +6,8 @@
 #                                                                  (default: all of them)
 # render-short (not in the default): the 100M and 6M rows of the targets and newest variants.
 # sweep (not in the default): bench/occlusion_sweep.sh, the first marks' sample in both orders.
+# alt (not in the default): ALT_BENCH beside this build's bench_render and nothing else, on the
+# 100M frame of a simulation's next step (--move 0.25), random and Morton order, ROUNDS rounds.
 # quick (not in the default; its parts quick-tests, quick-demo, quick-render are stages too): what
 # the open issues wait on, for a call of a few minutes: the tests that have not yet run on a GPU
 # (QUICK_TESTS), the demo at K = 10 on one rank and on DEMO_RANKS (default 4) ranks sharing the
@@ -100,6 +102,14 @@ if [[ $stages == *" quick-render "* ]]; then
         sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" | tee -a "$out/bench_occlusion.jsonl"
     done
   done
+fi
+if [[ $stages == *" alt "* ]]; then
+  echo "== alt: ALT_BENCH beside this build, 100M @4096², the particles moved a quarter radius"
+  [ -n "${ALT_BENCH:-}" ] || echo "alt: no ALT_BENCH given, nothing to compare"
+  # A GPU just started runs its first frames slow: one untimed row first.
+  "$B/bench/bench_render" --particles random:100000000 --size 4096x4096 --repeat 1 >/dev/null
+  alternate_builds "random:100000000 --size 4096x4096 --move 0.25" \
+    "random:100000000 --size 4096x4096 --move 0.25 --order morton"
 fi
 if [[ $stages == *" sweep "* ]]; then
   # Occlusion culling's first-marks sample and streams at 100M @4096², random and Morton order
