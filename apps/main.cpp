@@ -1,9 +1,11 @@
 // vkinsitu: in situ visualization of particle simulations with headless Vulkan.
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "apps/commands.hpp"
+#include "util/command_line.hpp"
 #include "util/error.hpp"
 #include "util/exit_status.hpp"
 
@@ -41,16 +43,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   return vki::run_reporting_errors("vkinsitu", [&] {
     for (auto& [command, run] : commands) {
       if (!command->parsed()) continue;

@@ -22,6 +22,7 @@
 #include "render/compute_rasterizer.hpp"
 #include "tests/reference/binned_ray_caster.hpp"
 #include "tests/support/image_compare.hpp"
+#include "util/command_line.hpp"
 #include "util/error.hpp"
 #include "util/exit_status.hpp"
 
@@ -208,7 +209,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
   app.add_option("--json-out", json_out, "Write the rows as a JSON array to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   return vki::run_reporting_errors("bench_accuracy", [&] {
     std::ofstream json_file;
     if (!json_out.empty()) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "composite/local_transport.hpp"
@@ -17,6 +18,7 @@
 #include "composite/sort_last.hpp"
 #include "composite/vulkan_key_image.hpp"
 #include "io/particle_source.hpp"
+#include "util/command_line.hpp"
 #include "util/exit_status.hpp"
 #include "util/parse.hpp"
 #include "vk/timestamps.hpp"
@@ -243,7 +245,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "Timed repetitions")->check(CLI::Range(1, 1000));
   app.add_option("--pixels", pixels, "Keys for throughput")->capture_default_str();
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   return vki::run_reporting_errors("bench_composite", [&] {
     vk::Context context(vk::ContextOptions{device});
     if (mode == "throughput") {

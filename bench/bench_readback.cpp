@@ -8,9 +8,11 @@
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "util/clock.hpp"
+#include "util/command_line.hpp"
 #include "util/parallel.hpp"
 #include "vk/buffer.hpp"
 #include "vk/context.hpp"
@@ -72,7 +74,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--device", device, "auto | gpu | cpu | INDEX")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   try {
     vki::vk::Context context({.device = device});
     for (uint64_t m : mib) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "io/particle_source.hpp"
@@ -19,6 +20,7 @@
 #include "render/compute_rasterizer.hpp"
 #include "shaders/spirv.hpp"
 #include "util/clock.hpp"
+#include "util/command_line.hpp"
 #include "util/error.hpp"
 #include "util/exit_status.hpp"
 #include "util/parallel.hpp"
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
                  "Before each frame every particle moves by up to F of its radius along each axis "
                  "(a simulation's step; 0: the same scene every frame)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   return vki::run_reporting_errors("bench_render", [&] {
     VKI_REQUIRE(std::isfinite(move) && move >= 0, vki::UsageError,
                 "--move: expected a finite fraction of a radius >= 0, got " << move);

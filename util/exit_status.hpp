@@ -1,6 +1,7 @@
 // The one mapping from errors to exit statuses that every program of the project uses:
 // UsageError (bad input) → 2 with "PROGRAM: error: ...", any other exception → 1 with
-// "PROGRAM: failed: ...", otherwise whatever the body returns.
+// "PROGRAM: failed: ...", otherwise whatever the body returns. A bad flag that CLI11 finds
+// before the body runs exits 2 too (util/command_line.hpp).
 #pragma once
 
 #include <cstdio>

@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "dem/cuda/cuda_simulation.hpp"
 #include "dem/cuda/device_array.hpp"
+#include "util/command_line.hpp"
 #include "util/exit_status.hpp"
 
 namespace vki::dem {
@@ -87,7 +89,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup", warmup, "Untimed steps first")->check(CLI::Range(0, 100000));
   app.add_option("--steps", steps, "Timed steps")->check(CLI::Range(1, 1000000));
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = vki::parse_command_line(app, argc, argv)) return *status;
   return vki::run_reporting_errors("bench_dem_cuda", [&] {
     for (uint32_t count : counts) {
       std::printf("%s\n", vki::dem::measure(count, layers, warmup, steps).dump().c_str());
