@@ -17,6 +17,8 @@ namespace vki::raster_frame {
 // Pass 1's workgroups (rasterize_small.comp and its culled forms, occluders.comp,
 // occluder_history.comp).
 constexpr uint32_t kSmallGroup = 128;
+// The workgroups of kSmallGroup that take `items`, one an invocation.
+inline uint64_t small_groups(uint64_t items) { return (items + kSmallGroup - 1) / kSmallGroup; }
 
 // rasterize_occluded_list.comp's push constants: the frame parameters and the part of its grid
 // (raster.glsl's VKI_PUSH_GROUP_BASE).

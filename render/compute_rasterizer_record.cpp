@@ -89,18 +89,18 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   const uint32_t max_groups = context_.info().max_compute_work_group_count[0];
   const uint64_t count = chunks_[chunk].count;
   const bool occlusion = passes.culled;
-  const uint64_t groups = (count + kSmallGroup - 1) / kSmallGroup;
+  const uint64_t groups = small_groups(count);
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
     if (chunk == 0 && marks_history(request)) {  // once a frame: the marks hold over every chunk
-      const uint64_t tile_groups = (hiz_tiles(request) + kSmallGroup - 1) / kSmallGroup;
+      const uint64_t tile_groups = small_groups(hiz_tiles(request));
       const vk::Grid tiles = vk::grid_for(tile_groups, max_groups);
       history_pass_->dispatch(cb, &params, tiles.x, tiles.y);
       vk::compute_to_compute_barrier(cb);
     }
     const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
     const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
-    const vk::Grid marks = vk::grid_for((marking + kSmallGroup - 1) / kSmallGroup, max_groups);
+    const vk::Grid marks = vk::grid_for(small_groups(marking), max_groups);
     occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
     const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
@@ -142,7 +142,7 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
                          *survivor_scatter_pass_);
       timestamps.write(cb, chunk_stamp(chunk, kSurvivorBinsEnd));
     }
-    const uint64_t groups = (capacity + kSmallGroup - 1) / kSmallGroup;
+    const uint64_t groups = small_groups(capacity);
     pass1(*survivors_pass_, passes)
         .dispatch(cb, &survivor_params,
                   static_cast<uint32_t>(std::min({groups, kSurvivorGroups, uint64_t{max_groups}})));
