@@ -106,7 +106,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
     const OccluderHistory history = options.occluder_history;
     if (history == OccluderHistory::On || (history == OccluderHistory::Auto && list))
-      history_pass_ = &context.pipeline(shaders::occluder_history(), sizeof(uint64_t));
+      history_pass_ = &context.pipeline(shaders::occluder_history(), sizeof(uint64_t), occlusion);
     if (list) {
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());
@@ -185,7 +185,7 @@ const vk::ComputePipeline& ComputeRasterizer::pass1(const vk::ComputePipeline& p
 // survivor list), for the memory check of an upload of chunks of `chunk` particles.
 uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_t chunk) const {
   if (!occluded_pass_) return 0;
-  const uint64_t history = history_pass_ ? hiz_bytes(request) : 0;
+  const uint64_t history = history_pass_ ? history_bytes(request) : 0;
   const uint64_t list = survivors_pass_ ? survivor_list_bytes(chunk) : 0;
   const uint64_t order = survivor_count_pass_ ? kScreenBinsBytes + 2 * chunk * sizeof(uint32_t) : 0;
   return hiz_buffer_bytes(request) + history + list + order;
@@ -287,7 +287,7 @@ void ComputeRasterizer::render_keys(const FrameRequest& request, Payload payload
     vk::reserve(context_, hiz_, hiz_buffer_bytes(request), vk::MemoryIntent::DeviceLocal);
     p.hiz = hiz_.address();
     if (history_pass_) {  // read by every culled frame, written by the shading of colour frames
-      vk::reserve(context_, history_, hiz_bytes(request), vk::MemoryIntent::DeviceLocal);
+      vk::reserve(context_, history_, history_bytes(request), vk::MemoryIntent::DeviceLocal);
       p.history = history_.address();
     }
     if (survivors_pass_) {

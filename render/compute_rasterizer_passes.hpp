@@ -41,6 +41,12 @@ inline uint64_t hiz_tiles(const FrameRequest& request) {
 inline uint64_t hiz_bytes(const FrameRequest& request) {
   return hiz_tiles(request) * sizeof(uint32_t);
 }
+// The occluder history's bytes: a particle a pixel, a tile's four in one uvec4
+// (common/raster.glsl's HistoryTile).
+static_assert(glsl::kHizTileSide == 2, "HistoryTile holds the 2 x 2 pixels of a hiz tile");
+inline uint64_t history_bytes(const FrameRequest& request) {
+  return hiz_tiles(request) * 4 * sizeof(uint32_t);
+}
 
 // hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
 inline uint64_t dilate_groups(const FrameRequest& request) {

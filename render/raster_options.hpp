@@ -59,15 +59,13 @@ PixelBatch parse_pixel_batch(const std::string& text);  // `--pixel-batch auto|o
 constexpr uint32_t kBatchedPixels = 4;
 // `--occlusion-survivors auto|workgroup|list|binned`
 OcclusionSurvivors parse_occlusion_survivors(const std::string& text);
-// Whether culled frames (colour and ID alike) first mark the spheres now at the particles the
-// last deferred-shaded frame of their size showed (one a hiz tile, shaders/occluder_history.comp),
-// before the first marks' sample: in a simulation's frames, or a repeated one, nearly the front
-// the frame will show. The image is the same either way, and so are a one-chunk frame's counts;
-// only what is culled early changes (and in several chunks, what each is tested against). Auto:
-// where the survivors are listed (GPUs), 0.97x in random order and 0.94x in Morton order at 100M
-// @4096² with the particles moved a quarter radius a frame (H200); not where they are gathered
-// per workgroup (CPU devices), whose list is already near what is visible (1.01-1.03x on
-// lavapipe): docs/performance.md.
+// Whether culled frames (colour and ID alike) first mark each hiz tile with its pixels' depths
+// where the spheres now at the particles the last deferred-shaded frame of their size showed
+// there cover them (shaders/occluder_history.comp), before the first marks' sample: in a
+// simulation's frames, or a repeated one, nearly the front the frame will show, and closer than
+// any sphere's centre marks it. The image is the same either way; more may be culled. Auto:
+// where the survivors are listed (GPUs); not where they are gathered per workgroup (CPU devices,
+// where its pass costs what it saves: 1.00-1.03x on lavapipe): docs/performance.md.
 enum class OccluderHistory { Auto, On, Off };
 OccluderHistory parse_occluder_history(const std::string& text);  // `--occluder-history`
 

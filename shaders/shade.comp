@@ -18,12 +18,13 @@ void main() {
   Keys at = Keys(p.keys + pixel * 8ul);  // images may hold more than 2^32 key words' bytes
   uint64_t key = at.k[0];
   int i = int(pixel % p.width), j = int(pixel / p.width);
-  // The occluder history: the particle seen at each hiz tile's first pixel (none: ~0u), whose
-  // sphere occluder_history.comp marks first in the next frame.
-  uvec2 tile = uvec2(i, j) / kHizTileSide;
-  if (p.history != 0ul && all(equal(uvec2(i, j), tile * kHizTileSide)))
-    History(p.history).v[tile.y * hiz_tiles().x + tile.x] =
-        key == 0xfffffffffffffffful ? ~0u : uint(key);
+  // The occluder history: the particle seen at every pixel (none: ~0u), whose sphere
+  // occluder_history.comp tests there first in the next frame.
+  if (p.history != 0ul) {
+    uvec2 tile = uvec2(i, j) / kHizTileSide;
+    uint64_t word = uint64_t(tile.y * hiz_tiles().x + tile.x) * 4ul + (j & 1) * 2 + (i & 1);
+    History(p.history + word * 4ul).v[0] = key == 0xfffffffffffffffful ? ~0u : uint(key);
+  }
   if (key == 0xfffffffffffffffful) return;
   uint particle = uint(key);
   RasterParams q = chunk_of(particle);

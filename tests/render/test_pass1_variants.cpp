@@ -260,6 +260,9 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
     for (size_t v = 0; v < variants.size(); ++v) {
       RasterOptions on = variants[v], off = variants[v];
       on.occlusion_culling = OcclusionCulling::On;
+      // The ID image would take its colour frame's front first, which hides more than any first
+      // marks (OccluderHistoryGivesTheSameImage).
+      on.occluder_history = OccluderHistory::Off;
       off.occlusion_culling = OcclusionCulling::Off;
       SCOPED_TRACE(testing::Message() << "variant " << v << " quality " << int(quality));
       const Frame culled = ComputeRasterizer(context(), on).render(p, r);
@@ -374,12 +377,12 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
   expect_same_frame(culled, ComputeRasterizer(context(), off).render(p, r));
 }
 
-// The marks of the frame before (RasterOptions::occluder_history) change only what is culled
-// early: frames of moved particles, of fewer, and of another size draw what a rasterizer
-// without them draws, in one chunk and in several. In one chunk they count the same too (every
-// sphere has marked before the survivors are tested again); in several, each chunk is tested
-// against its own and the earlier chunks' marks, and the history marks spheres of later chunks
-// as well, so it can only find more hidden (as a GPU's rows do). A colour frame of a size the
+// The marks of the frame before (RasterOptions::occluder_history) change only what is culled:
+// frames of moved particles, of fewer, and of another size draw what a rasterizer without them
+// draws, in one chunk and in several. They can only find more hidden: a pixel's depth bounds its
+// tile closer than any sphere's centre, and in several chunks they mark spheres of later chunks
+// too. In the scene drawn again they find more (a history that marks nothing fails here: a
+// pipeline without the marks' constants lost them on lavapipe). A colour frame of a size the
 // last one did not have takes none; an ID image takes what its own colour frame showed.
 TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
@@ -407,8 +410,8 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
       EXPECT_TRUE(a.occluder_history);
       expect_same_frame(a, b);
       EXPECT_EQ(a.counts.culled, b.counts.culled);
-      if (chunk == 0) {
-        EXPECT_EQ(a.counts.occluded, b.counts.occluded);
+      if (next == &p) {
+        EXPECT_GT(a.counts.occluded, b.counts.occluded);
       } else {
         EXPECT_GE(a.counts.occluded, b.counts.occluded);
       }
