@@ -44,8 +44,9 @@ void main() {
   if (first.x + kHizTileSide > p.width || first.y + kHizTileSide > p.height) return;
   uvec4 seen = HistoryTile(p.history + uint64_t(tile) * 16ul).seen;
   vec4 shown[4];
-  [[unroll]] for (uint k = 0u; k < 4u; ++k)
+  [[unroll]] for (uint k = 0u; k < 4u; ++k) {
     shown[k] = k > 0u && seen[k] == seen[k - 1u] ? vec4(0.0) : shown_sphere(seen[k]);
+  }
   float farthest = 0.0;
   [[unroll]] for (uint pixel = 0u; pixel < 4u; ++pixel) {
     vec3 d = pixel_ray(int(first.x + (pixel & 1u)), int(first.y + pixel / 2u));
@@ -58,5 +59,6 @@ void main() {
   }
   // The same relative margin as the spheres' marks, far wider than the few ulps by which another
   // pipeline's rounding of the same entry may differ.
-  if (finite(farthest)) lower_tile(first / kHizTileSide, floatBitsToUint(farthest * (1.0 + 1.0e-4)));
+  if (finite(farthest))
+    lower_tile(first / kHizTileSide, floatBitsToUint(farthest * (1.0 + 1.0e-4)));
 }

@@ -20,9 +20,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ids
 layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Keys { uint64_t k[]; };
 // The occluder history (RasterOptions::occluder_history): the particle each pixel of a hiz tile
 // showed in the last colour frame (~0u: none), a tile's four pixels together, x fastest; the
-// tiles in hiz_tiles() order. Written a word a pixel (History: a component of a uvec4 stored by
-// a dynamic index compiles to a store of the whole vector on lavapipe, which loses the other
-// pixels' words), read a tile at a time (HistoryTile).
+// tiles in hiz_tiles() order: written a word a pixel (History), read a tile at a time
+// (HistoryTile).
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer History { uint v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer HistoryTile { uvec4 seen; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Order { uint v[]; };
