@@ -90,7 +90,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     const OcclusionSurvivors survivors = options.occlusion_survivors;
     const bool list = survivors_listed(survivors, info);
     if (list) {
-      marked_runs_every_ = options.marked_runs_every ? options.marked_runs_every : kMarkedRunsEvery;
+      const uint32_t asked = options.marked_runs_every;
+      marked_runs_every_ = asked ? asked : kMarkedRunsEvery;
+      history_sample_.runs_every = asked ? asked : kMarkedRunsAfterHistory;
       cull_streams_ = options.cull_streams ? options.cull_streams : kCullStreams;
       cull_batches_ = options.cull_batches ? options.cull_batches : kCullBatches;
       cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
@@ -105,8 +107,13 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
              : &context.pipeline(shaders::rasterize_occluded(), sizeof(uint64_t), occlusion);
     occluders_pass_ = &context.pipeline(shaders::occluders(), sizeof(uint64_t), occlusion);
     const OccluderHistory history = options.occluder_history;
-    if (history == OccluderHistory::On || (history == OccluderHistory::Auto && list))
+    if (history == OccluderHistory::On || (history == OccluderHistory::Auto && list)) {
       history_pass_ = &context.pipeline(shaders::occluder_history(), sizeof(uint64_t), occlusion);
+      std::vector<uint32_t> after_history = occlusion;
+      after_history.at(5) = history_sample_.runs_every;
+      history_sample_.pass =
+          &context.pipeline(shaders::occluders(), sizeof(uint64_t), std::move(after_history));
+    }
     if (list) {
       survivors_pass_ =
           &context.pipeline(shaders::rasterize_survivors(), sizeof(uint64_t), pass1_constants());

@@ -143,6 +143,12 @@ class ComputeRasterizer {
   // history_ (0 x 0: none), whose marks this frame makes first where its size is the same.
   const vk::ComputePipeline* history_pass_ = nullptr;
   uint32_t history_width_ = 0, history_height_ = 0;
+  // The first marks' sample after the history's marks (occluders_pass_ and marked_runs_every_
+  // without them): sparser, since the history gives most of the front.
+  struct {
+    const vk::ComputePipeline* pass = nullptr;
+    uint32_t runs_every = 1;
+  } history_sample_;
   // The binning passes over the survivor list, where it may be binned.
   const vk::ComputePipeline *survivor_count_pass_ = nullptr, *survivor_scatter_pass_ = nullptr;
   std::unique_ptr<GraphicsSpherePass> graphics_pass_;  // Renderer::Graphics only

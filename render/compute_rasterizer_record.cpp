@@ -92,16 +92,18 @@ void ComputeRasterizer::record_small_pass(VkCommandBuffer cb, const FrameRequest
   const uint64_t groups = small_groups(count);
   if (occlusion) {
     timestamps.write(cb, chunk_stamp(chunk, kMarksStart));
-    if (chunk == 0 && marks_history(request)) {  // once a frame: the marks hold over every chunk
+    const bool history = marks_history(request);
+    if (chunk == 0 && history) {  // once a frame: the marks hold over every chunk
       const uint64_t tile_groups = small_groups(hiz_tiles(request));
       const vk::Grid tiles = vk::grid_for(tile_groups, max_groups);
       history_pass_->dispatch(cb, &params, tiles.x, tiles.y);
       vk::compute_to_compute_barrier(cb);
     }
-    const uint64_t run = uint64_t{glsl::kMarkedRun} * marked_runs_every_;
+    const uint64_t runs_every = history ? history_sample_.runs_every : marked_runs_every_;
+    const uint64_t run = uint64_t{glsl::kMarkedRun} * runs_every;
     const uint64_t marking = (count + run - 1) / run * glsl::kMarkedRun;
     const vk::Grid marks = vk::grid_for(small_groups(marking), max_groups);
-    occluders_pass_->dispatch(cb, &params, marks.x, marks.y);
+    (history ? history_sample_.pass : occluders_pass_)->dispatch(cb, &params, marks.x, marks.y);
     vk::compute_to_compute_barrier(cb);
     const auto dilate = [&] {  // the marks so far, for the culling pass's one-word test
       if (!dilate_pass_) return;

@@ -98,7 +98,8 @@ struct RasterOptions {
   // Where occlusion culling lists its survivors, the marks of its first pass come from one run
   // of 8 particles in every marked_runs_every (shaders/occluders.comp), and pass 1 reads from
   // cull_streams places of the input at once, each of its threads testing cull_batches particles
-  // (rasterize_occluded_list.comp); 0: kMarkedRunsEvery, kCullStreams, kCullBatches.
+  // (rasterize_occluded_list.comp); 0: kMarkedRunsEvery (kMarkedRunsAfterHistory in a frame
+  // that first marked the occluder history), kCullStreams, kCullBatches.
   uint32_t marked_runs_every = 0;
   uint32_t cull_streams = 0;
   uint32_t cull_batches = 0;
@@ -106,7 +107,8 @@ struct RasterOptions {
   // after the first, so that its one-word test sees the marks of the parts before; 0: kCullParts.
   uint32_t cull_parts = 0;
 };
-constexpr uint32_t kMarkedRunsEvery = 2, kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
+constexpr uint32_t kMarkedRunsEvery = 2, kMarkedRunsAfterHistory = 4;
+constexpr uint32_t kCullStreams = 64, kCullBatches = 8, kCullParts = 1;
 constexpr uint32_t kMostMarkedRunsEvery = 1u << 16, kMostCullStreams = 1u << 12;
 constexpr uint32_t kMostCullParts = 64;
 // The culling pass keeps room to queue the index of every particle a thread tests (4 bytes
