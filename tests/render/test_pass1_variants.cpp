@@ -379,11 +379,12 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
 
 // The marks of the frame before (RasterOptions::occluder_history) change only what is culled:
 // frames of moved particles, of fewer, and of another size draw what a rasterizer without them
-// draws, in one chunk and in several. They can only find more hidden: a pixel's depth bounds its
-// tile closer than any sphere's centre, and in several chunks they mark spheres of later chunks
-// too. In the scene drawn again they find more (a history that marks nothing fails here: a
-// pipeline without the marks' constants lost them on lavapipe). A colour frame of a size the
-// last one did not have takes none; an ID image takes what its own colour frame showed.
+// draws, in one chunk and in several. They find at least as many hidden in these scenes: a
+// pixel's depth bounds its tile closer than any sphere's centre, and in several chunks they mark
+// spheres of later chunks too. In the scene drawn again they find more (a history that marks
+// nothing fails here: a pipeline without the marks' constants lost them on lavapipe). A colour
+// frame of a size the last one did not have takes none; an ID image takes what its own colour
+// frame showed.
 TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
   Particles moved = p, fewer = p;
