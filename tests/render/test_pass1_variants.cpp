@@ -387,8 +387,12 @@ TEST_F(ComputeRasterizerTest, FullCullQueuesDrawEverySphere) {
 // frame showed.
 TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
   auto [name, p, r] = variant_scene(2.5);  // big spheres: most hidden
-  Particles moved = p, fewer = p;
+  Particles moved = p, fewer = p, reversed = p;
   for (size_t i = 0; i < moved.size(); ++i) moved.spheres[i].x += 0.02 * std::sin(double(i));
+  // Every index the history holds names another sphere: it marks less well, never wrongly.
+  std::reverse(reversed.spheres.begin(), reversed.spheres.end());
+  std::reverse(reversed.scalar.begin(), reversed.scalar.end());
+  std::reverse(reversed.global_index.begin(), reversed.global_index.end());
   fewer.spheres.resize(p.size() / 3);
   if (!fewer.scalar.empty()) fewer.scalar.resize(fewer.spheres.size());
   if (!fewer.global_index.empty()) fewer.global_index.resize(fewer.spheres.size());
@@ -406,14 +410,14 @@ TEST_F(ComputeRasterizerTest, OccluderHistoryGivesTheSameImage) {
     history.occluder_history = OccluderHistory::On;
     ComputeRasterizer with(context(), history), without(context(), plain);
     EXPECT_FALSE(with.render(p, colour).occluder_history);  // no frame before
-    for (const Particles* next : {&moved, &fewer, &p}) {
+    for (const Particles* next : {&moved, &fewer, &p, &reversed}) {
       const Frame a = with.render(*next, r), b = without.render(*next, r);
       EXPECT_TRUE(a.occluder_history);
       expect_same_frame(a, b);
       EXPECT_EQ(a.counts.culled, b.counts.culled);
       if (next == &p) {
         EXPECT_GT(a.counts.occluded, b.counts.occluded);
-      } else {
+      } else if (next != &reversed) {
         EXPECT_GE(a.counts.occluded, b.counts.occluded);
       }
     }
