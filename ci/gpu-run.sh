@@ -51,16 +51,26 @@ fi
 # each line tagged with the build it came from.
 alternate_builds() {
   [ -n "${ALT_BENCH:-}" ] || return 0
+  # The card's clocks, power and throttle reasons twice a second beside the rows (each row tagged
+  # with when it started), to tell a slow row from a slower build: some rows ran every pass,
+  # even those that read no particle, 1.5-2x slower (docs/performance.md).
+  local fields=timestamp,clocks.sm,clocks.mem,power.draw,temperature.gpu
+  nvidia-smi --query-gpu="$fields,clocks_throttle_reasons.active" --format=csv -lms 500 \
+    >"$out/clocks.csv" 2>&1 &
+  local sampler=$!
   for round in $(seq "${ROUNDS:-2}"); do
     for args in "$@"; do
       for bench in "$B/bench/bench_render" "$ALT_BENCH"; do
         tag=$([ "$bench" = "$ALT_BENCH" ] && echo alt || echo this)
+        started=$(date +%T)
         # shellcheck disable=SC2086  # the arguments are split on purpose
-        "$bench" --particles $args --repeat 5 | sed "s/^{/{\"build\":\"$tag\",\"round\":$round,/" |
+        "$bench" --particles $args --repeat 5 |
+          sed "s/^{/{\"build\":\"$tag\",\"round\":$round,\"started\":\"$started\",/" |
           tee -a "$out/bench_alt.jsonl"
       done
     done
   done
+  kill "$sampler" 2>/dev/null
 }
 if [[ $stages == *" quick-tests "* ]]; then
   echo "== quick: the tests not yet run on a GPU"
