@@ -58,7 +58,8 @@ void main() {
     farthest = max(farthest, nearest);
   }
   // The same relative margin as the spheres' marks, far wider than the few ulps by which another
-  // pipeline's rounding of the same entry may differ.
+  // pipeline's rounding of the same entry may differ. The frame's first marks, one thread a
+  // tile: a store, not an atomic.
   if (finite(farthest))
-    lower_tile(first / kHizTileSide, floatBitsToUint(farthest * (1.0 + 1.0e-4)));
+    HizMarks(p.hiz).v[hiz_word(first / kHizTileSide)] = floatBitsToUint(farthest * (1.0 + 1.0e-4));
 }
