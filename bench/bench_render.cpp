@@ -137,10 +137,9 @@ int main(int argc, char** argv) {
                  "culled frames with keys over 32 MiB)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
-  app.add_option(
-         "--marked-runs-every", marked_runs_every,
-         "Occlusion culling with a survivor list: the first pass marks one run of 8 "
-         "particles in every N (0: the default, 2, and 4 after the occluder history's marks)")
+  app.add_option("--marked-runs-every", marked_runs_every,
+                 "Occlusion culling with a survivor list: the first pass marks one run of 8 "
+                 "particles in every N (0: 2, or 4 after the occluder history's marks)")
       ->capture_default_str();
   app.add_option("--cull-streams", cull_streams,
                  "Occlusion culling with a survivor list: pass 1 reads from N places of the input "

@@ -40,7 +40,7 @@ void main() {
   if (tile >= tiles.x * tiles.y) return;
   // Only tiles of whole pixels take marks, as in mark_occluder: shade.comp wrote no particle for
   // the pixels past the image.
-  uvec2 first = uvec2(tile % tiles.x, tile / tiles.x) * kHizTileSide;
+  uvec2 at = uvec2(tile % tiles.x, tile / tiles.x), first = at * kHizTileSide;
   if (first.x + kHizTileSide > p.width || first.y + kHizTileSide > p.height) return;
   uvec4 seen = HistoryTile(p.history + uint64_t(tile) * 16ul).seen;
   vec4 shown[4];
@@ -61,5 +61,5 @@ void main() {
   // pipeline's rounding of the same entry may differ. The frame's first marks, one thread a
   // tile: a store, not an atomic.
   if (finite(farthest))
-    HizMarks(p.hiz).v[hiz_word(first / kHizTileSide)] = floatBitsToUint(farthest * (1.0 + 1.0e-4));
+    HizMarks(p.hiz).v[hiz_word(at)] = floatBitsToUint(farthest * (1.0 + 1.0e-4));
 }

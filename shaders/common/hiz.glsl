@@ -187,7 +187,7 @@ void mark_occluder(vec3 c, float r) {
   }
 }
 
-// The first marks' (occluders.comp, occluder_history.comp): marks the hiz with `sphere` where it is
+// The first marks' sample (occluders.comp): marks the hiz with `sphere` where it is
 // valid and drawn exactly (a splat covers one pixel at most, and no tile surely).
 void mark_sphere(vec4 sphere) {
   if (!sphere_valid(sphere)) return;
