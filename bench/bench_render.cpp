@@ -6,7 +6,8 @@
 //                [--deferred-shading auto|on|off] [--early-depth-test on|off]
 //                [--occlusion-culling auto|on|off] [--occlusion-survivors
 //                auto|workgroup|list|binned] [--marked-runs-every N] [--cull-streams N]
-//                [--cull-batches N] [--occluder-history auto|on|off] [--move F]
+//                [--cull-batches N] [--coarse-words on|off] [--occluder-history auto|on|off]
+//                [--move F]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   uint32_t marked_runs_every = 0, cull_streams = 0, cull_batches = 0, cull_parts = 0;
   std::string renderer = "compute", screen_bins = "auto", shared_tiles = "auto";
   std::string deferred_shading = "auto", early_depth_test = "on", occlusion = "auto";
-  std::string occluder_history = "auto";
+  std::string occluder_history = "auto", coarse_words = "on";
   std::string survivors = "auto", pixel_batch = "auto";
   std::string order = "input", quality = "exact", shading = "phong", view = "iso";
   double splat_below = vki::FrameRequest{}.splat_below_px;
@@ -153,6 +154,11 @@ int main(int argc, char** argv) {
                  "Occlusion culling with a survivor list: pass 1 in N parts, the dilated marks "
                  "rebuilt between them (0: the default)")
       ->capture_default_str();
+  app.add_option("--coarse-words", coarse_words,
+                 "Occlusion culling with a survivor list: pass 1 reads the coarse word of a "
+                 "sphere's centre before its own")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_option("--screen-bins-x", bins_x,
                  "Screen bins across (and down) the image without shared tiles, 1..64")
       ->capture_default_str();
@@ -196,6 +202,7 @@ int main(int argc, char** argv) {
     options.cull_streams = cull_streams;
     options.cull_batches = cull_batches;
     options.cull_parts = cull_parts;
+    options.coarse_words = coarse_words == "on";
     options.shared_tiles = vki::parse_shared_tiles(shared_tiles);
     options.deferred_shading = vki::parse_deferred_shading(deferred_shading);
     options.early_depth_test = early_depth_test == "on";
@@ -254,6 +261,7 @@ int main(int argc, char** argv) {
         {"cull_streams", cull_streams},
         {"cull_batches", cull_batches},
         {"cull_parts", cull_parts},
+        {"coarse_words", options.coarse_words},
         {"move", move},
         {"early_depth_test", options.early_depth_test},
         {"occlusion_culled", occluding},

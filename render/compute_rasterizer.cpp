@@ -30,8 +30,8 @@ static_assert(sizeof(glsl::RasterParams) == glsl::kRasterParamsBytes,
 
 constexpr uint32_t kShadeGroup = 256, kDecodeGroup = 256;
 
-// With the survivor list, the marks and their two dilations, 16 bits each in one word a tile
-// (shaders/hiz_dilate.comp).
+// With the survivor list, the marks and their two dilations, 16 bits each in one word a tile,
+// then a coarse word for each of hiz_dilate.comp's workgroups (shaders/hiz_dilate.comp).
 constexpr uint64_t kDilatedHizCopies = 2;
 
 // The survivor list (survivor_list.glsl): a 16-byte header, then an index a sphere of the chunk.
@@ -101,6 +101,7 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
     occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
     occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
     occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
+    occlusion.push_back(options.coarse_words);  // kCoarseWords, id 8 (common/hiz.glsl)
     occluded_pass_ =
         list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion,
                                  true)
@@ -199,7 +200,8 @@ uint64_t ComputeRasterizer::occlusion_bytes(const FrameRequest& request, uint64_
 }
 
 uint64_t ComputeRasterizer::hiz_buffer_bytes(const FrameRequest& request) const {
-  return hiz_bytes(request) * (dilate_pass_ ? kDilatedHizCopies : 1);
+  if (!dilate_pass_) return hiz_bytes(request);
+  return hiz_bytes(request) * kDilatedHizCopies + dilate_groups(request) * sizeof(uint32_t);
 }
 
 bool survivors_listed(OcclusionSurvivors survivors, const vk::DeviceInfo& device) {

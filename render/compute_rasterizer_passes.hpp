@@ -48,10 +48,12 @@ inline uint64_t history_bytes(const FrameRequest& request) {
   return hiz_tiles(request) * 4 * sizeof(uint32_t);
 }
 
-// hiz_dilate.comp's workgroups: 16 x 8 tiles each, two tiles a block each way.
+// hiz_dilate.comp's workgroups, one a coarse word: kCoarseTiles x kCoarseTiles tiles each, two
+// tiles a block each way.
 inline uint64_t dilate_groups(const FrameRequest& request) {
   const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2, down = hiz_blocks_down(request) * 2;
-  return (across + 15) / 16 * ((down + 7) / 8);
+  const uint64_t side = glsl::kCoarseTiles;
+  return (across + side - 1) / side * ((down + side - 1) / side);
 }
 
 // The key image written by shaders of `stages`, made visible to what reads it next: the shade and

@@ -106,6 +106,10 @@ struct RasterOptions {
   // The culling pass dispatched in cull_parts parts, the dilated marks rebuilt before each part
   // after the first, so that its one-word test sees the marks of the parts before; 0: kCullParts.
   uint32_t cull_parts = 0;
+  // Whether the culling pass's one-word test first reads the coarse word of the sphere's centre:
+  // the farthest of its dilated words over a square of kCoarseTiles hiz tiles (32 pixels). It
+  // hides the same spheres; off, every sphere reads its own word (docs/performance.md).
+  bool coarse_words = true;
 };
 constexpr uint32_t kMarkedRunsEvery = 2, kMarkedRunsAfterHistory = 4;
 constexpr uint32_t kCullStreams = 64, kCullBatches = 8, kCullParts = 1;

@@ -33,6 +33,14 @@ uvec2 hiz_tiles() {
   return uvec2(p.hiz_blocks_x, (p.height + kHizBlockSide - 1u) / kHizBlockSide) * 2u;
 }
 
+// Whether the culling pass tests a sphere against its centre's coarse word before its own
+// (dilated_hidden; RasterOptions::coarse_words). Id 8.
+layout(constant_id = 8) const bool kCoarseWords = true;
+
+// The coarse words across the image: one a kCoarseTiles square of hiz tiles, after the marks and
+// their dilations (hiz_dilate.comp).
+uint coarse_across() { return (hiz_tiles().x + kCoarseTiles - 1u) / kCoarseTiles; }
+
 // Lowers hiz tile `tile` to `mark`, unless it is as low already.
 void lower_tile(uvec2 tile, uint mark) {
   HizMarks hiz = HizMarks(pc.params.hiz);
@@ -142,12 +150,22 @@ bool dilated_hidden(vec3 c, float r) {
                  (2.0 * reach + 1.0) * (2.0 * reach + 1.0) <= float(p.large_threshold) &&
                  all(greaterThanEqual(centre, vec2(0.0))) && all(lessThan(centre, size));
   if (!decided) return false;
-  uvec2 tiles = hiz_tiles();
-  uint word = HizMarks(p.hiz).v[tiles.x * tiles.y + hiz_word(uvec2(centre) / kHizTileSide)];
   // The marks' top 16 bits (hiz_dilate.comp): the nearest depth's top bits beyond them lie
   // beyond the marks, as the bits of positive floats order as the floats do.
+  uint nearest = hiz_nearest(len, r) >> 16u;
+  uvec2 tiles = hiz_tiles(), tile = uvec2(centre) / kHizTileSide;
+  HizMarks hiz = HizMarks(p.hiz);
+  // First the farthest 5 x 5 word of the centre's coarse square: in random order the words are
+  // read at random, one sector of the cache each, and the coarse words are few enough to stay
+  // near each SM. Beyond it, the sphere is beyond its own word too: the same spheres are hidden.
+  if (kCoarseWords) {
+    uvec2 coarse = tile / kCoarseTiles;
+    if (hiz.v[2u * tiles.x * tiles.y + coarse.y * coarse_across() + coarse.x] < nearest)
+      return true;
+  }
+  uint word = hiz.v[tiles.x * tiles.y + hiz_word(tile)];
   uint farthest = reach < 2.5 ? word & 0xffffu : word >> 16u;
-  return farthest < hiz_nearest(len, r) >> 16u;
+  return farthest < nearest;
 }
 
 // Marks the hiz tiles that the sphere (centre c in camera space, radius r; drawn exactly, not a

@@ -80,6 +80,8 @@ const uint kOcclusionAll = 0u;     // every slot, no culling
 const uint kOcclusionCulled = 1u;  // every slot, dropped where hidden behind the hiz marks
 const uint kHizTileSide = 2u;
 const uint kHizBlockSide = 2u * kHizTileSide;  // 2 x 2 tiles, one uvec4
+// The coarse words of hiz_dilate.comp: one a square of kCoarseTiles x kCoarseTiles hiz tiles.
+const uint kCoarseTiles = 16u;
 const uint kMarkedRun = 8u;  // consecutive particles occluders.comp marks: 128 bytes of spheres
 
 // Counters the passes accumulate, read back for the frame statistics: kCounterSlots copies that

@@ -216,6 +216,9 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       // The survivor list of GPUs; its first marks from every particle, from almost none, and
       // pass 1 in input order or from streams that do not divide its workgroups.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::List},
+      {.screen_bins = ScreenBins::Off,
+       .occlusion_survivors = OcclusionSurvivors::List,
+       .coarse_words = false},
       {.screen_bins = ScreenBins::On,
        .occlusion_survivors = OcclusionSurvivors::List,
        .chunk_particles = 3000},
