@@ -98,9 +98,9 @@ ComputeRasterizer::ComputeRasterizer(vk::Context& context, RasterOptions options
       cull_parts_ = options.cull_parts ? options.cull_parts : kCullParts;
     }
     std::vector<uint32_t> occlusion = pass1_constants();
-    occlusion.push_back(marked_runs_every_);  // kMarkedRunsEvery, id 5 (occluders.comp)
-    occlusion.push_back(cull_streams_);       // kCullStreams, id 6 (rasterize_occluded_list.comp)
-    occlusion.push_back(cull_batches_);       // kCullBatches, id 7 (rasterize_occluded_list.comp)
+    occlusion.push_back(marked_runs_every_);    // kMarkedRunsEvery, id 5 (occluders.comp)
+    occlusion.push_back(cull_streams_);         // kCullStreams, id 6 (rasterize_occluded_list.comp)
+    occlusion.push_back(cull_batches_);         // kCullBatches, id 7 (rasterize_occluded_list.comp)
     occlusion.push_back(options.coarse_words);  // kCoarseWords, id 8 (common/hiz.glsl)
     occluded_pass_ =
         list ? &context.pipeline(shaders::rasterize_occluded_list(), sizeof(CullPush), occlusion,

@@ -130,7 +130,8 @@ bool occluded(vec3 c, float r, ivec4 box) {
 // that projection (tan units: the cross product of c with a unit vector is at most |c|, and each
 // point of the sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in
 // the window of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels:
-// one division and one load, where the box takes its tangents and up to nine. It hides only what
+// one division and one load or two (the coarse word first, below), where the box takes its
+// tangents and up to nine. It hides only what
 // occluded() would hide against the chunk's later marks (which only decrease), so no count
 // changes: the same nearest depth, a box of at most 9 pixels each way (3 blocks, as occluded()
 // takes), and only spheres in front of the eye, held by the hiz, no splat, not large, and sure to

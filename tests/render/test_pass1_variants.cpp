@@ -213,8 +213,9 @@ TEST_F(ComputeRasterizerTest, OcclusionCullingGivesTheSameImage) {
       {.screen_bins = ScreenBins::On, .deferred_shading = DeferredShading::Off},
       {.screen_bins = ScreenBins::On, .chunk_particles = 3000},
       {.screen_bins = ScreenBins::Off, .early_depth_test = false},
-      // The survivor list of GPUs; its first marks from every particle, from almost none, and
-      // pass 1 in input order or from streams that do not divide its workgroups.
+      // The survivor list of GPUs, with and without the coarse words; its first marks from every
+      // particle, from almost none, and pass 1 in input order or from streams that do not divide
+      // its workgroups.
       {.screen_bins = ScreenBins::Off, .occlusion_survivors = OcclusionSurvivors::List},
       {.screen_bins = ScreenBins::Off,
        .occlusion_survivors = OcclusionSurvivors::List,
