@@ -22,7 +22,7 @@ shared uint coarse_far;
 void main() {
   RasterParams p = pc.params;
   uvec2 tiles = hiz_tiles();
-  uvec2 groups = (tiles + kSide - 1u) / kSide;
+  uvec2 groups = uvec2(coarse_across(), (tiles.y + kSide - 1u) / kSide);
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   if (group >= groups.x * groups.y) return;  // the whole workgroup, before its barrier
   uvec2 square = uvec2(group % groups.x, group / groups.x);
@@ -61,5 +61,5 @@ void main() {
   }
   atomicMax(coarse_far, farthest);
   barrier();
-  if (gl_LocalInvocationID.x == 0u) hiz.v[2u * words + square.y * groups.x + square.x] = coarse_far;
+  if (gl_LocalInvocationID.x == 0u) hiz.v[coarse_word(square * kSide)] = coarse_far;
 }

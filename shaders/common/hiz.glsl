@@ -37,9 +37,14 @@ uvec2 hiz_tiles() {
 // (dilated_hidden; RasterOptions::coarse_words). Id 8.
 layout(constant_id = 8) const bool kCoarseWords = true;
 
-// The coarse words across the image: one a kCoarseTiles square of hiz tiles, after the marks and
-// their dilations (hiz_dilate.comp).
+// The coarse words across the image: one a kCoarseTiles square of hiz tiles (hiz_dilate.comp).
 uint coarse_across() { return (hiz_tiles().x + kCoarseTiles - 1u) / kCoarseTiles; }
+
+// The coarse word of the square that holds hiz tile `tile`: after the marks and their dilations.
+uint coarse_word(uvec2 tile) {
+  uvec2 tiles = hiz_tiles(), square = tile / kCoarseTiles;
+  return 2u * tiles.x * tiles.y + square.y * coarse_across() + square.x;
+}
 
 // Lowers hiz tile `tile` to `mark`, unless it is as low already.
 void lower_tile(uvec2 tile, uint mark) {
@@ -131,12 +136,12 @@ bool occluded(vec3 c, float r, ivec4 box) {
 // point of the sphere is at least c.z - r deep), so the pixels whose centres it may cover lie in
 // the window of 2h + 1 tiles of kHizTileSide = 2 pixels when that reach is below 2h + 0.5 pixels:
 // one division and one load or two (the coarse word first, below), where the box takes its
-// tangents and up to nine. It hides only what
-// occluded() would hide against the chunk's later marks (which only decrease), so no count
-// changes: the same nearest depth, a box of at most 9 pixels each way (3 blocks, as occluded()
-// takes), and only spheres in front of the eye, held by the hiz, no splat, not large, and sure to
-// cover a pixel centre (a disk of radius 0.99 r / |c| about the projection lies in the
-// silhouette, as mark_occluder says, so the box is not empty). The rest go to occluded().
+// tangents and up to nine. It hides only what occluded() would hide against the chunk's later
+// marks (which only decrease), so no count changes: the same nearest depth, a box of at most 9
+// pixels each way (3 blocks, as occluded() takes), and only spheres in front of the eye, held by
+// the hiz, no splat, not large, and sure to cover a pixel centre (a disk of radius 0.99 r / |c|
+// about the projection lies in the silhouette, as mark_occluder says, so the box is not empty). The
+// rest go to occluded().
 bool dilated_hidden(vec3 c, float r) {
   RasterParams p = pc.params;
   float len = length(c);  // as occluded() has it, so that the nearest depths are the same
@@ -159,11 +164,7 @@ bool dilated_hidden(vec3 c, float r) {
   // First the farthest 5 x 5 word of the centre's coarse square: in random order the words are
   // read at random, one sector of the cache each, and the coarse words are few enough to stay
   // near each SM. Beyond it, the sphere is beyond its own word too: the same spheres are hidden.
-  if (kCoarseWords) {
-    uvec2 coarse = tile / kCoarseTiles;
-    if (hiz.v[2u * tiles.x * tiles.y + coarse.y * coarse_across() + coarse.x] < nearest)
-      return true;
-  }
+  if (kCoarseWords && hiz.v[coarse_word(tile)] < nearest) return true;
   uint word = hiz.v[tiles.x * tiles.y + hiz_word(tile)];
   uint farthest = reach < 2.5 ? word & 0xffffu : word >> 16u;
   return farthest < nearest;
