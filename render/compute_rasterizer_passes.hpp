@@ -50,6 +50,8 @@ inline uint64_t history_bytes(const FrameRequest& request) {
 
 // hiz_dilate.comp's workgroups, one a coarse word: kCoarseTiles x kCoarseTiles tiles each, two
 // tiles a block each way.
+// Its 128 invocations take whole rows of the square, the same number each (kRowsEach there).
+static_assert(128 % glsl::kCoarseTiles == 0 && glsl::kCoarseTiles * glsl::kCoarseTiles % 128 == 0);
 inline uint64_t dilate_groups(const FrameRequest& request) {
   const uint64_t across = uint64_t{hiz_blocks_x(request)} * 2, down = hiz_blocks_down(request) * 2;
   const uint64_t side = glsl::kCoarseTiles;
